@@ -108,7 +108,7 @@ def run() -> list[dict]:
     for n in (1, 2):
         for b in ("auto", 1):
             m = res[n, b]
-            what = (f"batched ({m['batch']} points a task, {m['tasks']} tasks)" if b == "auto"
+            what = (f"batched (up to {m['batch']} points a task, {m['tasks']} tasks)" if b == "auto"
                     else "one task per point")
             rows.append({"benchmark": "study", "case": f"units/s, {n} worker(s), {what}",
                          "value": m["rate"], "unit": "units/s", "wall_s": f"{m['wall']:.2f}",

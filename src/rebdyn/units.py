@@ -39,6 +39,25 @@ def _registry():
     return ureg
 
 
+@functools.lru_cache(maxsize=4096)
+def _string_si(text: str, dimension: str):
+    """A unit string in SI, or ("parse" | "dimension", detail) when it is not
+    one; cached (a pint parse costs ~0.1 ms and studies repeat the same few
+    strings per grid point)."""
+    unit = DIMENSIONS[dimension]
+    try:
+        q = _registry().Quantity(text)
+    except Exception as exc:  # pint raises several types for bad strings
+        return ("parse", type(exc).__name__)
+    try:
+        if dimension == "dimensionless":
+            return float(q.to("dimensionless").magnitude)
+        return float(q.to(unit).magnitude)
+    except Exception:
+        return ("dimension", "dimensionless" if isinstance(q, int | float)
+                else str(q.dimensionality))
+
+
 def to_si(value, dimension: str, name: str) -> float:
     """Convert a number (already SI) or a unit string to an SI float.
 
@@ -65,26 +84,18 @@ def to_si(value, dimension: str, name: str) -> float:
     if isinstance(value, int | float):
         v = float(value)
     elif isinstance(value, str):
-        ureg = _registry()
-        try:
-            q = ureg.Quantity(value.strip())
-        except Exception as exc:  # pint raises several types for bad strings
-            raise InputError(
-                f"{name} = {value!r} is invalid: not a number with a unit ({type(exc).__name__})"
-            ) from None
-        try:
-            if dimension == "dimensionless":
-                v = float(q.to("dimensionless").magnitude)
-            else:
-                v = float(q.to(unit).magnitude)
-        except Exception:
-            got = "dimensionless" if isinstance(q, int | float) else str(q.dimensionality)
+        v = _string_si(value.strip(), dimension)
+        if isinstance(v, tuple):
+            if v[0] == "parse":
+                raise InputError(
+                    f"{name} = {value!r} is invalid: not a number with a unit ({v[1]})"
+                )
             what = dimension.replace("_", " ")
             article = "an" if what[0] in "aeiou" else "a"
             raise InputError(
                 f"{name} = {value!r} is invalid: expected {article} {what} "
-                f"(convertible to {unit or '1'}), got dimension {got}"
-            ) from None
+                f"(convertible to {unit or '1'}), got dimension {v[1]}"
+            )
     else:
         raise InputError(f"{name} = {value!r} is invalid: it must be a number or a unit string")
     if not math.isfinite(v):

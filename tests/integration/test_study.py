@@ -92,7 +92,8 @@ def test_two_workers_same_bits_as_one(reference, client, folder):
     assert r.workers == 2 and r.computed == 120 and r.tasks == 120
     assert_same_bits(ref, r.dataset)
     assert seen[-1].done == 120 and seen[-1].eta == 0 and seen[-1].failed == 0
-    assert "120/120 units done" in seen[-1].line()
+    assert seen[-1].running == 0  # polled once a second, but none is left at the end
+    assert "120/120 units done" in seen[-1].line() and "0 running" in seen[-1].line()
 
 
 def test_branches_on_the_cluster(client, folder):

@@ -197,3 +197,65 @@ def test_equilibrium_with_centrifugal_wedging():
         assert np.abs(u[:3]).max() < 1e-3 and np.abs(u[3:]).max() < 0.02
     with pytest.raises(ComputationError, match="centrifugal wedging"):
         static_equilibrium(m, np.zeros(5), 0.0)
+
+
+def _u0_by_python_bisection(model, phi, signs):
+    """The no-load deflection as the Python loop over kernel calls computed
+    it before the search was compiled (kept as the reference)."""
+    out = np.full(5, np.inf)
+    for d in range(5):
+        if not model.supported[d]:
+            continue
+        e = np.zeros(5)
+        e[d] = 1.0 if signs[d] >= 0 else -1.0
+
+        def touching(t, e=e):
+            return model.loaded_elements(t * e, phi) > 0
+
+        hi = 1e-9
+        while not touching(hi):
+            hi *= 2.0
+            if hi > 1.0:
+                break
+        if hi > 1.0:
+            continue
+        if touching(0.0):
+            out[d] = 0.0
+            continue
+        lo = 0.0
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid in (lo, hi):
+                break
+            if touching(mid):
+                hi = mid
+            else:
+                lo = mid
+        out[d] = hi
+    return out
+
+
+def _u0_models():
+    from rebdyn.bearings import catalogue
+
+    nu = catalogue.get("NU306 ECJ")
+    return {
+        "NU306 flat": build_model(nu),
+        "NU306 crowned": build_model(dataclasses.replace(
+            nu, crowning=Crowning(kind="logarithmic"), slices=12)),
+        "NU306 at 20000 rpm": build_model(nu, speed=2094.0),
+        "6205": build_model(catalogue.get("6205")),
+        "7205 B": build_model(catalogue.get("7205 B")),
+    }
+
+
+U0_MODELS = _u0_models()
+
+
+@given(name=st.sampled_from(sorted(U0_MODELS)), phi=st.floats(-7.0, 7.0),
+       signs=st.lists(st.sampled_from([-1.0, 1.0]), min_size=5, max_size=5))
+def test_compiled_no_load_deflection_equals_the_python_search(name, phi, signs):
+    m = U0_MODELS[name]
+    got = no_load_deflection(m, phi, signs)
+    want = _u0_by_python_bisection(m, phi, np.array(signs))
+    assert np.array_equal(got, want), (name, got, want)

@@ -7,11 +7,13 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rebdyn.cases import read_case
 from rebdyn.errors import InputError
 from rebdyn.study import StudyStore, plan_study, run_study, study_hash
-from rebdyn.study.planner import choose_batch
+from rebdyn.study.planner import guided_ranges, task_groups
 
 CASE = """
 [case]
@@ -107,27 +109,72 @@ def test_hash_ignores_batch_but_not_the_case(tmp_path):
     assert study_hash(c1, b) == study_hash(c2, b) != study_hash(c3, b)
 
 
-def test_batch_choice(tmp_path):
-    plan = plan_study(*read_case(write(tmp_path)))
-    assert choose_batch(plan, 12, 2, 3) == 3
-    assert 1 <= choose_batch(plan, 12, 2, "auto") <= 2  # at least 4 tasks per worker
-    assert choose_batch(plan, 100_000, 2, "auto") > 10  # half-second tasks
+def test_task_groups_fixed_size(tmp_path):
+    plan = plan_study(*read_case(write(tmp_path)))  # 4 grid points x 3 speeds
+    groups = task_groups(plan, plan.units, 2, 3)
+    assert sorted(groups) == [(0, 3), (3, 6), (6, 9), (9, 12)]
+    assert task_groups(plan, plan.units, 2, 100) == [(0, 12)]
 
 
 def test_task_order_keeps_the_study_order_and_ends_on_the_cheapest_tasks(tmp_path):
-    from rebdyn.study.runner import _task_specs
-
     plan = plan_study(*read_case(write(tmp_path)))  # 4 grid points x 3 speeds
-    cost = {u.id: plan.unit_seconds(u) for u in plan.units}
-    assert cost["p000000-s0002"] > cost["p000000-s0000"]  # cost grows with speed
-    specs = _task_specs(plan, plan.units, 1, n_workers=2)
-    ids = [s["units"][0]["id"] for s in specs]
-    assert sorted(ids) == sorted(cost)  # every unit once
+    cost = [plan.unit_seconds(u) for u in plan.units]
+    assert cost[2] > cost[0]  # cost grows with speed
+    groups = task_groups(plan, plan.units, 2, 1)
+    ids = [a for a, _ in groups]
+    assert sorted(ids) == list(range(12))  # every unit once
     tail = ids[-4:]  # 2 x n_workers
-    assert sorted(cost[i] for i in tail) == sorted(cost.values())[:4]
+    assert sorted(cost[i] for i in tail) == sorted(cost)[:4]
     assert [cost[i] for i in tail] == sorted((cost[i] for i in tail), reverse=True)
     head = ids[:-4]
-    assert head == [u.id for u in plan.units if u.id in head]  # the study's order
+    assert head == sorted(head)  # the study's order
+
+
+def test_auto_tasks_are_half_a_second_and_shrink_towards_the_end(tmp_path):
+    plan = plan_study(*read_case(write(tmp_path)))
+    units = plan.units * 2000  # 24,000 units of a few ms
+    cost = np.array([plan.unit_seconds(u) for u in units])
+    for workers in (1, 2, 8):
+        groups = task_groups(plan, units, workers, "auto")
+        task = np.array([cost[a:b].sum() for a, b in groups])
+        assert [a for a, _ in groups] == [0] + [b for _, b in groups[:-1]]  # consecutive
+        assert groups[-1][1] == len(units)
+        assert task.max() <= 0.5 and task[:10].min() > 0.5 - cost.max()  # the bulk: 0.5 s
+        if workers == 1:  # no shrinking: every task but the last is full
+            assert task[:-1].min() > 0.5 - cost.max()
+        else:  # the tail shrinks to the floor of 0.05 s
+            assert 0.05 - cost.max() < task[-2] <= 0.05
+
+
+def _list_schedule(tasks, workers):
+    """Finish times when each task goes to the worker free first."""
+    free = [0.0] * workers
+    for t in tasks:
+        k = free.index(min(free))
+        free[k] += t
+    return free
+
+
+@settings(max_examples=300, deadline=None)
+@given(costs=st.lists(st.floats(1e-4, 0.2), min_size=1, max_size=400),
+       workers=st.integers(1, 16), floor=st.floats(0.0, 0.1))
+def test_guided_ranges_end_the_workers_together(costs, workers, floor):
+    groups = guided_ranges(costs, workers, 0.5, floor)
+    assert [a for a, _ in groups] == [0] + [b for _, b in groups[:-1]]
+    assert groups[-1][1] == len(costs) and all(b > a for a, b in groups)
+    total = sum(costs)
+    cap = min(0.5, total / (4 * workers))
+    remaining = total
+    for a, b in groups:  # each task as long as its goal allows, no longer
+        task = sum(costs[a:b])
+        goal = cap if workers == 1 else min(cap, max(floor, remaining / (2 * workers)))
+        assert b - a == 1 or task <= goal * (1 + 1e-12)
+        if b < len(costs):
+            assert task + costs[b] > goal * (1 - 1e-12)
+        remaining -= task
+    if workers > 1:  # with exact estimates the last worker ends within one unit (or the floor)
+        finish = _list_schedule([sum(costs[a:b]) for a, b in groups], workers)
+        assert max(finish) - total / workers <= max(floor, max(costs)) * (1 + 1e-9)
 
 
 def test_inline_run_resume_and_recovery(tmp_path):

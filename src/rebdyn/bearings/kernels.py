@@ -283,3 +283,44 @@ def bearing_eval(kind, ipar, fpar, u, phi, W, K, q, want_jac):
     for i in range(5):
         W[i] = np.nan
     return -1
+
+
+@njit(cache=True)
+def first_contact(kind, ipar, fpar, e, phi, n_elements):
+    """Smallest ``t >= 0`` at which moving the shaft by ``t * e`` brings an
+    element into contact (the no-load deflection u0 of Eq. 8 along the unit
+    direction ``e``): doubled from 1e-9 m until an element touches, then
+    bisected down to adjacent doubles. Returns 0.0 when one touches at t = 0
+    and ``inf`` when none does by t = 1 (a direction the bearing cannot carry).
+
+    The same search as a Python loop over :func:`bearing_eval` calls, in one
+    compiled call (the loop cost ~60 calls of ~3 us from Python per
+    direction and cage angle, most of a grid point's set-up in a study).
+    """
+    W = np.zeros(5)
+    K = np.zeros((5, 5))
+    q = np.zeros(n_elements)
+    u = np.zeros(5)
+
+    def touching(t):
+        for i in range(5):
+            u[i] = t * e[i]
+        return bearing_eval(kind, ipar, fpar, u, phi, W, K, q, False) > 0
+
+    hi = 1e-9
+    while not touching(hi):
+        hi *= 2.0
+        if hi > 1.0:
+            return np.inf
+    if touching(0.0):
+        return 0.0
+    lo = 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        if touching(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi

@@ -9,6 +9,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import ComputationError, InputError
+from . import kernels as kn
 from .model import DOF_NAMES, BearingModel
 
 __all__ = ["static_equilibrium", "no_load_deflection", "residual_scale", "LOAD_NAMES"]
@@ -203,8 +204,9 @@ def no_load_deflection(model: BearingModel, phi: float = 0.0, sign=1.0) -> np.nd
 
     For each direction d, u0_d is the smallest t >= 0 such that moving the
     shaft by ``t * sign_d`` along d alone brings an element into contact, found
-    by bisection on the reaction to 1e-15 m. A direction the bearing cannot
-    carry gets ``inf``.
+    by bisection on the number of loaded elements down to adjacent doubles, in
+    one compiled call (:func:`rebdyn.bearings.kernels.first_contact`). A
+    direction the bearing cannot carry gets ``inf``.
 
     Parameters
     ----------
@@ -227,28 +229,6 @@ def no_load_deflection(model: BearingModel, phi: float = 0.0, sign=1.0) -> np.nd
             continue
         e = np.zeros(5)
         e[d] = 1.0 if signs[d] >= 0 else -1.0
-
-        def touching(t, e=e):
-            return model.loaded_elements(t * e, phi) > 0
-
-        hi = 1e-9
-        while not touching(hi):
-            hi *= 2.0
-            if hi > 1.0:
-                break
-        if hi > 1.0:
-            continue
-        lo = 0.0 if not touching(0.0) else None
-        if lo is None:
-            out[d] = 0.0
-            continue
-        for _ in range(200):
-            mid = 0.5 * (lo + hi)
-            if mid in (lo, hi):
-                break
-            if touching(mid):
-                hi = mid
-            else:
-                lo = mid
-        out[d] = hi
+        out[d] = kn.first_contact(model.kind, model.ipar, model.fpar, e, float(phi),
+                                  model.elements)
     return out

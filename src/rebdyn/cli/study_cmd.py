@@ -66,7 +66,7 @@ def study_cmd(
     if quiet:
         return
     print(f"{res.total} units: {res.skipped} from the store, {res.computed} computed "
-          f"({res.tasks} tasks of {res.batch}) on {res.workers} workers in "
+          f"({res.tasks} tasks of up to {res.batch} units) on {res.workers} workers in "
           f"{res.wall_seconds:.1f} s")
     if res.failed_units:
         print(f"{len(res.failed_units)} units failed:")

@@ -20,6 +20,7 @@ import itertools
 import json
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +29,7 @@ import tomli_w
 from ..errors import InputError
 
 __all__ = ["Unit", "StudyPlan", "plan_study", "check_study_fields", "study_hash",
-           "point_overrides", "choose_batch", "STORE_FORMAT"]
+           "point_overrides", "task_groups", "STORE_FORMAT"]
 
 STORE_FORMAT = 1
 
@@ -136,7 +137,10 @@ class StudyPlan:
     def by_id(self) -> dict[str, Unit]:
         return {u.id: u for u in self.units}
 
+    @cached_property
     def _duration(self) -> float:
+        # parsed once: a unit string through pint costs ~0.1 ms, once per
+        # unit in planning a study's tasks
         c = self.case
         if self.mode == "branches" or c.sweep is not None:
             return c.sweep.si("duration")
@@ -148,7 +152,7 @@ class StudyPlan:
         per RK4 step (both measured on the paper case), the
         steps being ``duration x omega / 2 pi x steps_per_revolution``."""
         per_rev = self.case.integrator.steps_per_revolution
-        steps = self._duration() * omega / (2 * math.pi) * per_rev
+        steps = self._duration * omega / (2 * math.pi) * per_rev
         return 6e-3 + 0.5e-6 * steps
 
     def unit_seconds(self, unit: Unit) -> float:
@@ -246,14 +250,58 @@ def plan_study(case, base: Path | None = None) -> StudyPlan:
                      directions, units, study_hash(case, base), data)
 
 
-def choose_batch(plan: StudyPlan, n_todo: int, n_workers: int, setting="auto",
-                 target_seconds: float = 0.5) -> int:
-    """Units per Dask task: ``setting`` when it is a number; else tasks of about
-    ``target_seconds`` (scheduler overhead, about a millisecond a task, stays
-    well under 1 %), but at least four tasks per worker for load balance."""
+def task_groups(plan: StudyPlan, todo, n_workers: int, setting="auto",
+                target_seconds: float = 0.5,
+                floor_seconds: float = 0.05) -> list[tuple[int, int]]:
+    """The units of ``todo`` grouped into Dask tasks: ``[start, end)`` index
+    ranges of consecutive units (they share a grid point's system, which each
+    worker resolves once and caches), by the units' estimated costs
+    (:meth:`StudyPlan.unit_seconds`).
+
+    - ``setting`` a number: tasks of that many units, in the study's order
+      but for the ``2 x n_workers`` cheapest tasks, which go last (costliest
+      of them first), so the workers finish on small tasks;
+    - ``"auto"``: tasks of about ``target_seconds`` (scheduler overhead, a few
+      milliseconds a task, stays near 1 %), at most a quarter of a worker's
+      share (at least four tasks a worker). With more than one worker the
+      tasks then shrink towards the end (guided self-scheduling): each task
+      holds at most ``1 / (2 x n_workers)`` of the estimated work still to
+      hand out, but not less than ``floor_seconds``, so the workers run out of
+      work together. With the estimates exact and tasks handed to whichever
+      worker is free, the last worker finishes within one unit (or
+      ``floor_seconds``) of an even split (tested).
+    """
+    n = len(todo)
     if isinstance(setting, int) and not isinstance(setting, bool):
-        return max(1, setting)
-    per_unit = plan.estimate_unit_seconds()
-    by_time = max(1, int(target_seconds / max(per_unit, 1e-6)))
-    by_balance = max(1, math.ceil(n_todo / (4 * max(n_workers, 1))))
-    return max(1, min(by_time, by_balance))
+        size = max(1, setting)
+        ranges = [(i, min(i + size, n)) for i in range(0, n, size)]
+        cost = [sum(plan.unit_seconds(u) for u in todo[a:b]) for a, b in ranges]
+        cheap = sorted(range(len(ranges)), key=lambda k: (cost[k], k))[:2 * max(n_workers, 1)]
+        if len(cheap) >= len(ranges):
+            cheap = cheap[: len(ranges) // 2]
+        tail = sorted(cheap, key=lambda k: (-cost[k], k))
+        skip = set(cheap)
+        return [r for k, r in enumerate(ranges) if k not in skip] + [ranges[k] for k in tail]
+    return guided_ranges([plan.unit_seconds(u) for u in todo], n_workers, target_seconds,
+                         floor_seconds)
+
+
+def guided_ranges(costs, n_workers: int, target_seconds: float = 0.5,
+                  floor_seconds: float = 0.05) -> list[tuple[int, int]]:
+    """Consecutive ``[start, end)`` ranges of ``costs`` (see :func:`task_groups`,
+    ``"auto"``): each as long as fits its goal, and at least one unit."""
+    workers = max(1, n_workers)
+    remaining = float(sum(costs))
+    cap = min(target_seconds, remaining / (4 * workers))
+    out = []
+    i, n = 0, len(costs)
+    while i < n:
+        goal = cap if workers == 1 else min(cap, max(floor_seconds, remaining / (2 * workers)))
+        j, acc = i + 1, float(costs[i])
+        while j < n and acc + costs[j] <= goal:
+            acc += costs[j]
+            j += 1
+        out.append((i, j))
+        remaining -= acc
+        i = j
+    return out

@@ -28,11 +28,12 @@ import numpy as np
 import xarray as xr
 
 from ..errors import InputError
-from .planner import StudyPlan, choose_batch, plan_study
+from .planner import StudyPlan, plan_study, task_groups
 from .store import StudyStore
 from .worker import THREAD_ENV, failed_result, run_task
 
-__all__ = ["run_study", "StudyResult", "StudyProgress", "local_cluster", "default_workers"]
+__all__ = ["run_study", "StudyResult", "StudyProgress", "local_cluster", "default_workers",
+           "LOCAL_CONFIG"]
 
 
 @dataclass
@@ -72,7 +73,7 @@ class StudyResult:
     failed_points: list[tuple[str, float, str]]
     wall_seconds: float
     compute_seconds: float
-    batch: int
+    batch: int  # the most units in one task of this run
     tasks: int
     workers: int
     extra: dict = field(default_factory=dict)
@@ -99,9 +100,26 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def local_cluster(n_workers: int | None = None, **kw):
+#: Dask settings of :func:`local_cluster` (its scheduler, nannies and
+#: workers), Dask's defaults in the comments. Without a dashboard these
+#: periodic callbacks only take CPU from the workers: with them the client
+#: process used 0.27-0.32 s of CPU in a two-worker study of 2.6 s instead of
+#: 0.31-0.35 s, and an idle worker 0.5-1.0 % of a core instead of 1.8 %
+#: (measured on the 2-core machine of ``docs/studies.md``).
+LOCAL_CONFIG = {
+    "distributed.admin.tick.interval": "500ms",  # event-loop watchdog (20ms)
+    "distributed.admin.system-monitor.interval": "5s",  # dashboard's figures (500ms)
+    "distributed.worker.memory.monitor-interval": "1s",  # nanny's memory check (100ms)
+    "distributed.worker.profile.enabled": False,  # dashboard's sampling profiler (on)
+}
+
+
+def local_cluster(n_workers: int | None = None, config: dict | None = None, **kw):
     """A ``LocalCluster`` of single-threaded worker processes on 127.0.0.1,
-    dashboard disabled, compiled code pinned to one thread per worker."""
+    dashboard disabled, compiled code pinned to one thread per worker, with
+    :data:`LOCAL_CONFIG` (``config`` overrides or adds Dask settings; the
+    workers get them too)."""
+    import dask
     from dask.distributed import LocalCluster
 
     n = n_workers or default_workers()
@@ -112,7 +130,8 @@ def local_cluster(n_workers: int | None = None, **kw):
                 scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                 silence_logs=logging.ERROR)
     opts.update(kw)
-    return LocalCluster(**opts)
+    with dask.config.set({**LOCAL_CONFIG, **(config or {})}):
+        return LocalCluster(**opts)
 
 
 def _plan_of(case, base, overrides) -> StudyPlan:
@@ -132,27 +151,34 @@ def _plan_of(case, base, overrides) -> StudyPlan:
     return plan_study(c, b if base is None else base)
 
 
-def _task_specs(plan: StudyPlan, todo, batch: int, n_workers: int = 1) -> list[dict]:
-    """Tasks of ``batch`` consecutive units (they share a grid point's system,
-    which each worker resolves once and caches), in the study's order but for
-    the ``2 x n_workers`` cheapest tasks, which go last (costliest of them
-    first): the workers finish on small tasks, so the idle tail at the end of
-    a study stays short, while the bulk keeps its order, and the workers their
-    cached grid points. A unit's cost grows with its speeds, because the RK4
-    step is a fixed fraction of a revolution."""
+def _close(own: list) -> None:
+    """Close the client and the local cluster this run started. The workers
+    go first, while the scheduler still answers: closed together, a worker's
+    heartbeat in flight could meet a closed scheduler and print a traceback
+    (seen in 1 of 24 runs of ``rebdyn study``)."""
+    if len(own) == 2:
+        client, cluster = own
+        try:
+            cluster.scale(0)
+            t0 = time.monotonic()
+            while client.scheduler_info()["workers"] and time.monotonic() - t0 < 10.0:
+                time.sleep(0.02)
+        except Exception:  # pragma: no cover - closing is best effort
+            pass
+    for obj in own:
+        try:
+            obj.close()
+        except Exception:  # pragma: no cover - closing is best effort
+            pass
+
+
+def _task_specs(plan: StudyPlan, todo, groups) -> list[dict]:
+    """One task a range of :func:`~rebdyn.study.planner.task_groups`."""
     units = [{"id": u.id, "overrides": list(u.overrides), "speeds": list(u.speeds),
               "direction": u.direction} for u in todo]
-    cost = [plan.unit_seconds(u) for u in todo]
-    specs = [{"hash": plan.hash, "case": plan.case_data, "mode": plan.mode,
-              "base": str(plan.base) if plan.base else "", "units": units[i:i + batch]}
-             for i in range(0, len(units), batch)]
-    task_cost = [sum(cost[i:i + batch]) for i in range(0, len(units), batch)]
-    cheap = sorted(range(len(specs)), key=lambda k: (task_cost[k], k))[:2 * max(n_workers, 1)]
-    if len(cheap) >= len(specs):
-        cheap = cheap[: len(specs) // 2]
-    tail = sorted(cheap, key=lambda k: (-task_cost[k], k))
-    cheap_set = set(cheap)
-    return [specs[k] for k in range(len(specs)) if k not in cheap_set] + [specs[k] for k in tail]
+    return [{"hash": plan.hash, "case": plan.case_data, "mode": plan.mode,
+             "base": str(plan.base) if plan.base else "", "units": units[i:j]}
+            for i, j in groups]
 
 
 def run_study(
@@ -218,7 +244,6 @@ def run_study(
     own = []
     n_workers = 0
     specs: list[dict] = []
-    size = 1
 
     def record(results):
         counts["seq"] += 1
@@ -234,6 +259,8 @@ def run_study(
         el = time.perf_counter() - t_start
         done = counts["done"]
         eta = el / done * (len(todo) - done) if done else None
+        # the running count is polled once a second: none is left at the end
+        running = min(running, len(todo) - done)
         p = StudyProgress(len(plan.units), skipped, done, counts["failed"], running, el, eta)
         if el - counts.get("written", -9.0) >= 1.0 or p.remaining == 0:
             counts["written"] = el
@@ -246,8 +273,7 @@ def run_study(
     try:
         if todo and workers == 0 and client is None and scheduler is None:
             n_workers = 1
-            size = choose_batch(plan, len(todo), 1, setting)
-            specs = _task_specs(plan, todo, size)
+            specs = _task_specs(plan, todo, task_groups(plan, todo, 1, setting))
             report(0)
             for spec in specs:
                 record(run_task(spec))
@@ -265,8 +291,7 @@ def run_study(
                 own.insert(0, client)
             info = client.scheduler_info()
             n_workers = max(1, sum(w.get("nthreads", 1) for w in info["workers"].values()))
-            size = choose_batch(plan, len(todo), n_workers, setting)
-            specs = _task_specs(plan, todo, size, n_workers)
+            specs = _task_specs(plan, todo, task_groups(plan, todo, n_workers, setting))
             keys = {}
             futures = []
             for k, spec in enumerate(specs):
@@ -296,11 +321,7 @@ def run_study(
                         running = 0
                 report(running)
     finally:
-        for obj in own:
-            try:
-                obj.close()
-            except Exception:  # pragma: no cover - closing is best effort
-                pass
+        _close(own)
     ds = db.merge(save=True)
     failed_points = []
     err = ds["error"].values
@@ -312,6 +333,7 @@ def run_study(
     all_failed = [(k, r.get("error", "")) for k, r in sorted(db.finished().items())
                   if r["status"] == "failed"]
     return StudyResult(ds, path, len(plan.units), skipped, counts["done"], all_failed,
-                       failed_points, time.perf_counter() - t_start, counts["compute"], size,
+                       failed_points, time.perf_counter() - t_start, counts["compute"],
+                       max((len(s["units"]) for s in specs), default=0),
                        len(specs), n_workers,
                        {"failed_this_run": failed_units, "run": run_id})

@@ -58,6 +58,9 @@ class StudyStore:
 
         self.path = Path(path)
         self.plan = plan
+        #: the parts this process wrote, as written (the merge reads them from
+        #: here instead of from the disk)
+        self._written: dict[str, dict] = {}
         meta_path = self.path / "study.json"
         if meta_path.is_file():
             try:
@@ -155,6 +158,7 @@ class StudyStore:
         with atomic_path(self.path / "parts" / name, suffix=".npz.part") as tmp:
             with open(tmp, "wb") as fh:
                 np.savez(fh, **data)
+        self._written[name] = data
         self._append({"part": name, "run": run_id, "time": time.time(),
                       "units": [{"unit": r["id"], "status": r["status"],
                                  "error": r["unit_error"][:500], "seconds": r.get("seconds")}
@@ -190,7 +194,7 @@ class StudyStore:
         seen: set[str] = set()
         records = self.finished()
         for part in sorted({r["part"] for r in records.values()}):
-            ds = _load_part(self.path / "parts" / part)
+            ds = self._written.get(part) or _load_part(self.path / "parts" / part)
             for i, uid in enumerate(ds["unit"]):
                 uid = str(uid)
                 mine = records.get(uid, {}).get("part") == part
