@@ -14,14 +14,16 @@ from .errors import InputError
 __all__ = ["save_dataset", "load_dataset"]
 
 
-def _file_locks(ds: xr.Dataset):
+def _write_locks(ds: xr.Dataset):
     """While a ``dask.distributed`` Client is the default Dask scheduler,
-    xarray guards each NetCDF file access with a *distributed* lock, a round
-    trip to the scheduler each time: saving a study's ``study.nc`` took
-    89-111 ms instead of 24-36 ms with a local cluster running (measured).
-    Data held in NumPy arrays is written here, in this process, so a local
-    (threaded) lock is the right one; Dask-backed data keeps Dask's choice."""
-    if "distributed" not in sys.modules or ds.chunks:
+    xarray guards each access in writing a NetCDF file with a *distributed*
+    lock, a round trip to the scheduler each time: saving a study's
+    ``study.nc`` took 89-111 ms instead of 24-36 ms with a local cluster
+    running (measured). Data held in NumPy arrays is written here, in this
+    process, so a local (threaded) lock is the right one; Dask-backed data
+    keeps Dask's choice. (Reading takes no such lock.)"""
+    if "distributed" not in sys.modules or any(
+            v.chunks is not None for v in ds.variables.values()):
         return contextlib.nullcontext()
     import dask
 
@@ -33,7 +35,7 @@ def save_dataset(ds: xr.Dataset, path) -> Path:
     folder, then ``os.replace`` (:func:`rebdyn.atomic.atomic_path`), so a
     reader never sees a half-written file."""
     path = Path(path)
-    with atomic_path(path, suffix=".nc.part") as tmp, _file_locks(ds):
+    with atomic_path(path, suffix=".nc.part") as tmp, _write_locks(ds):
         ds.to_netcdf(tmp, engine="netcdf4")
     return path
 
@@ -43,5 +45,4 @@ def load_dataset(path) -> xr.Dataset:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"result file {str(path)!r} does not exist")
-    with _file_locks(xr.Dataset()):
-        return xr.load_dataset(path, engine="netcdf4")
+    return xr.load_dataset(path, engine="netcdf4")

@@ -208,3 +208,30 @@ def test_worker_killed_mid_study_still_completes(client, folder):
     assert killed and r.computed == 30 and not r.failed_units
     assert_same_bits(ref, r.dataset)
     assert len(set(_units_in_record(folder / "worker-killed"))) == 30
+
+
+def _settings():
+    import dask
+
+    return (dask.config.get("distributed.worker.profile.enabled"),
+            dask.config.get("distributed.admin.tick.interval"),
+            dask.config.get("distributed.worker.memory.monitor-interval"))
+
+
+def test_local_cluster_settings_reach_every_worker_a_restarted_one_included():
+    from dask.distributed import Client
+
+    from rebdyn.study.runner import LOCAL_CONFIG
+
+    want = (False, LOCAL_CONFIG["distributed.admin.tick.interval"], "2s")
+    with local_cluster(1, config={"distributed.worker.memory.monitor-interval": "2s"}) as cluster, \
+            Client(cluster) as c:
+        (first_pid,) = c.run(os.getpid).values()
+        assert list(c.run(_settings).values()) == [want]
+        c.restart()  # the nanny starts a new worker process
+        (pid,) = c.run(os.getpid).values()
+        assert pid != first_pid
+        assert list(c.run(_settings).values()) == [want]
+    import dask
+
+    assert dask.config.get("distributed.worker.profile.enabled") is True  # this process: untouched

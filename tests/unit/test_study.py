@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import heapq
 import json
 
 import numpy as np
@@ -146,13 +147,30 @@ def test_auto_tasks_are_half_a_second_and_shrink_towards_the_end(tmp_path):
             assert 0.05 - cost.max() < task[-2] <= 0.05
 
 
-def _list_schedule(tasks, workers):
-    """Finish times when each task goes to the worker free first."""
-    free = [0.0] * workers
-    for t in tasks:
-        k = free.index(min(free))
-        free[k] += t
-    return free
+def _list_schedule(tasks, workers, depth=1):
+    """Finish times of the workers when each holds up to ``depth`` tasks (one
+    running, the others waiting; Dask gives a one-thread worker two) and
+    takes the next task of the list whenever one of its places frees up."""
+    held = [[] for _ in range(workers)]
+    nxt = 0
+    for _ in range(depth):
+        for w in range(workers):
+            if nxt < len(tasks):
+                held[w].append(nxt)
+                nxt += 1
+    finish = [0.0] * workers
+    events = [(tasks[held[w][0]], w) for w in range(workers) if held[w]]
+    heapq.heapify(events)
+    while events:
+        t, w = heapq.heappop(events)
+        held[w].pop(0)
+        finish[w] = t
+        if nxt < len(tasks):
+            held[w].append(nxt)
+            nxt += 1
+        if held[w]:
+            heapq.heappush(events, (t + tasks[held[w][0]], w))
+    return finish
 
 
 @settings(max_examples=300, deadline=None)
@@ -173,8 +191,18 @@ def test_guided_ranges_end_the_workers_together(costs, workers, floor):
             assert task + costs[b] > goal * (1 - 1e-12)
         remaining -= task
     if workers > 1:  # with exact estimates the last worker ends within one unit (or the floor)
-        finish = _list_schedule([sum(costs[a:b]) for a, b in groups], workers)
-        assert max(finish) - total / workers <= max(floor, max(costs)) * (1 + 1e-9)
+        tasks = [sum(costs[a:b]) for a, b in groups]
+        bound = max(floor, max(costs)) * (1 + 1e-9)
+        assert max(_list_schedule(tasks, workers)) - total / workers <= bound
+        # with a second task waiting on each worker, as Dask hands them out: twice that
+        assert max(_list_schedule(tasks, workers, depth=2)) - total / workers <= 2 * bound
+
+
+def test_guided_ranges_refuse_costs_that_are_not_finite_and_positive():
+    for bad in (float("nan"), float("inf"), -1e-3):
+        with pytest.raises(InputError, match="costs must be finite and >= 0"):
+            guided_ranges([0.01, bad, 0.02], 2)
+    assert guided_ranges([0.0, 0.0, 0.0], 2) == [(0, 3)]  # no work: one task
 
 
 def test_inline_run_resume_and_recovery(tmp_path):

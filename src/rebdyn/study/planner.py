@@ -29,7 +29,7 @@ import tomli_w
 from ..errors import InputError
 
 __all__ = ["Unit", "StudyPlan", "plan_study", "check_study_fields", "study_hash",
-           "point_overrides", "task_groups", "STORE_FORMAT"]
+           "point_overrides", "task_groups", "guided_ranges", "STORE_FORMAT"]
 
 STORE_FORMAT = 1
 
@@ -159,13 +159,6 @@ class StudyPlan:
         """A rough cost of one unit (its points at their own speeds)."""
         return sum(self.point_seconds(w) for w in unit.speeds)
 
-    def estimate_unit_seconds(self) -> float:
-        """A rough cost of one unit on one core at the study's highest speed
-        (for choosing the task size)."""
-        w = max(self.speeds) if self.speeds else 1000.0
-        n = len(self.speeds) if self.mode == "branches" else 1
-        return self.point_seconds(w) * n
-
 
 def study_hash(case, base: Path | None) -> str:
     """SHA-256 of the resolved case with its study (task size and retries left
@@ -269,7 +262,10 @@ def task_groups(plan: StudyPlan, todo, n_workers: int, setting="auto",
       hand out, but not less than ``floor_seconds``, so the workers run out of
       work together. With the estimates exact and tasks handed to whichever
       worker is free, the last worker finishes within one unit (or
-      ``floor_seconds``) of an even split (tested).
+      ``floor_seconds``) of an even split; with each worker holding a second
+      task in wait, as Dask's scheduler gives a single-threaded worker
+      (``distributed.scheduler.worker-saturation`` 1.1), within twice that
+      (both tested).
     """
     n = len(todo)
     if isinstance(setting, int) and not isinstance(setting, bool):
@@ -290,6 +286,9 @@ def guided_ranges(costs, n_workers: int, target_seconds: float = 0.5,
                   floor_seconds: float = 0.05) -> list[tuple[int, int]]:
     """Consecutive ``[start, end)`` ranges of ``costs`` (see :func:`task_groups`,
     ``"auto"``): each as long as fits its goal, and at least one unit."""
+    bad = [c for c in costs if not (math.isfinite(c) and c >= 0.0)]
+    if bad:
+        raise InputError(f"task cost {bad[0]!r} is invalid: costs must be finite and >= 0")
     workers = max(1, n_workers)
     remaining = float(sum(costs))
     cap = min(target_seconds, remaining / (4 * workers))

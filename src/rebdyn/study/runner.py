@@ -117,8 +117,9 @@ LOCAL_CONFIG = {
 def local_cluster(n_workers: int | None = None, config: dict | None = None, **kw):
     """A ``LocalCluster`` of single-threaded worker processes on 127.0.0.1,
     dashboard disabled, compiled code pinned to one thread per worker, with
-    :data:`LOCAL_CONFIG` (``config`` overrides or adds Dask settings; the
-    workers get them too)."""
+    :data:`LOCAL_CONFIG` (``config`` overrides or adds Dask settings, as
+    dotted keys: ``{"distributed.worker.profile.enabled": True}``; every
+    worker process gets them, one the nanny restarts included)."""
     import dask
     from dask.distributed import LocalCluster
 
@@ -129,8 +130,13 @@ def local_cluster(n_workers: int | None = None, config: dict | None = None, **kw
                 # the scheduler's HTTP routes (health, metrics) on loopback, no dashboard
                 scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                 silence_logs=logging.ERROR)
+    settings = {**LOCAL_CONFIG, **(config or {})}
+    # the nannies pass ``config`` to every worker process they start, a
+    # restarted one included (their own copy of the global configuration is
+    # shallow, and the context below restores it when it ends)
+    opts["config"] = settings
     opts.update(kw)
-    with dask.config.set({**LOCAL_CONFIG, **(config or {})}):
+    with dask.config.set(settings):  # the scheduler and the nannies, in this process
         return LocalCluster(**opts)
 
 
@@ -156,20 +162,21 @@ def _close(own: list) -> None:
     go first, while the scheduler still answers: closed together, a worker's
     heartbeat in flight could meet a closed scheduler and print a traceback
     (seen in 1 of 24 runs of ``rebdyn study``)."""
-    if len(own) == 2:
-        client, cluster = own
-        try:
+    try:
+        if len(own) == 2:
+            cluster = own[1]
             cluster.scale(0)
             t0 = time.monotonic()
-            while client.scheduler_info()["workers"] and time.monotonic() - t0 < 10.0:
+            while cluster.workers and time.monotonic() - t0 < 10.0:  # local, no network call
                 time.sleep(0.02)
-        except Exception:  # pragma: no cover - closing is best effort
-            pass
-    for obj in own:
-        try:
-            obj.close()
-        except Exception:  # pragma: no cover - closing is best effort
-            pass
+    except Exception:  # pragma: no cover - closing is best effort
+        pass
+    finally:  # a second Ctrl-C in the wait still closes both
+        for obj in own:
+            try:
+                obj.close()
+            except Exception:  # pragma: no cover - closing is best effort
+                pass
 
 
 def _task_specs(plan: StudyPlan, todo, groups) -> list[dict]:
