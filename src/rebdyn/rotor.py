@@ -36,6 +36,9 @@ __all__ = [
     "UNB_PAPER",
     "UNB_CLASSICAL",
     "unbalance_force",
+    "Disk",
+    "ShaftRotor",
+    "shaft_and_disks",
 ]
 
 UNB_NONE = 0
@@ -162,3 +165,93 @@ def unbalance_force(kind, m, eps, ws, wdot, s, c, ux, uy):
         fx += m * w2 * ux
         fy += m * w2 * uy
     return fx, fy
+
+
+@dataclass(frozen=True)
+class Disk:
+    """A rigid disk on a shaft (``docs/supports.md``, "The rotor").
+
+    Attributes
+    ----------
+    position : float
+        Axial position of its centre from the shaft's left end, m.
+    mass : float
+        kg.
+    polar_inertia, diametral_inertia : float
+        About its own centre, kg m^2 (a thin disk of outer radius R:
+        ``m R^2 / 2`` and ``m R^2 / 4``).
+    """
+
+    position: float
+    mass: float
+    polar_inertia: float
+    diametral_inertia: float
+
+    def __post_init__(self) -> None:
+        p = self.position
+        if isinstance(p, bool) or not isinstance(p, int | float) or not math.isfinite(p):
+            raise InputError(f"disk position = {p!r} is invalid: it must be a finite number (m)")
+        _positive("disk mass", self.mass)
+        _positive("disk polar inertia", self.polar_inertia)
+        _positive("disk diametral inertia", self.diametral_inertia)
+
+    @classmethod
+    def solid(cls, position: float, diameter: float, width: float,
+              density: float = STEEL_DENSITY) -> Disk:
+        """A solid steel cylinder: ``m = rho pi R^2 w``, ``Ip = m R^2 / 2``,
+        ``Id = m (3 R^2 + w^2) / 12``."""
+        r = _positive("disk diameter", diameter) / 2
+        w = _positive("disk width", width)
+        m = _positive("density", density) * math.pi * r * r * w
+        return cls(position, m, m * r * r / 2, m * (3 * r * r + w * w) / 12)
+
+
+@dataclass(frozen=True)
+class ShaftRotor:
+    """A rigid rotor built from a solid shaft and disks.
+
+    Attributes
+    ----------
+    rotor : Rotor
+        Mass and inertias about the centre of mass.
+    centre_of_mass : float
+        Position of the centre of mass from the shaft's left end, m.
+    ends : tuple of float
+        Axial positions of the shaft's two ends relative to the centre of
+        mass (the frame of the supports' ``z``), m.
+    """
+
+    rotor: Rotor
+    centre_of_mass: float
+    ends: tuple[float, float]
+
+
+def shaft_and_disks(length: float, diameter: float, disks=(),
+                    density: float = STEEL_DENSITY) -> ShaftRotor:
+    """The rigid rotor of a solid shaft carrying disks.
+
+    Shaft: ``ms = rho pi r^2 L``, ``Ip = ms r^2 / 2``, ``Id = ms (3 r^2 + L^2) / 12``
+    about its middle. The centre of mass is ``zc = (ms L/2 + sum mi zi) / m`` and
+    the transverse inertia about it follows from the parallel-axis theorem,
+    ``Ib = Id_s + ms (L/2 - zc)^2 + sum (Id_i + mi (zi - zc)^2)``; the polar
+    inertias add (``docs/supports.md``).
+
+    Examples
+    --------
+    >>> s = shaft_and_disks(0.4, 0.03, [Disk(0.2, 5.0, 0.02, 0.01)])
+    >>> round(s.centre_of_mass, 6), s.ends
+    (0.2, (-0.2, 0.2))
+    """
+    L = _positive("shaft length", length)
+    r = _positive("shaft diameter", diameter) / 2
+    ms = _positive("density", density) * math.pi * r * r * L
+    m = ms + sum(d.mass for d in disks)
+    zc = (ms * L / 2 + sum(d.mass * d.position for d in disks)) / m
+    ib = ms * (3 * r * r + L * L) / 12 + ms * (L / 2 - zc) ** 2
+    ib += sum(d.diametral_inertia + d.mass * (d.position - zc) ** 2 for d in disks)
+    ip = ms * r * r / 2 + sum(d.polar_inertia for d in disks)
+    for d in disks:
+        if not 0.0 <= d.position <= L:
+            raise InputError(f"disk position = {d.position!r} m is invalid: it must lie on the "
+                             f"shaft, in [0, {L!r}] m")
+    return ShaftRotor(Rotor(m, ib, ip), zc, (-zc, L - zc))
