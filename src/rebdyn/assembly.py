@@ -152,12 +152,24 @@ class Layout:
         Sy = S / np.outer(scale, scale)
         vals, vecs = np.linalg.eigh(Sy)
         tol = 1e-9 * max(float(vals.max()), 1e-300)
-        names = []
-        for k in np.flatnonzero(vals <= tol):
-            i = int(np.argmax(np.abs(vecs[:, k])))
-            name = self.system.dof_names()[i]
-            if name not in names:
-                names.append(name)
+        N = vecs[:, vals <= tol]
+        if N.shape[1] == 0:
+            return ""
+        share = np.sum(N * N, axis=1)  # diagonal of the null-space projector
+        dof = self.system.dof_names()
+        tilts = [i for i, d in enumerate(self.rotor_index) if d >= 3 and share[i] >= 0.1]
+        names = [dof[i] for i in range(self.n) if share[i] >= 0.1
+                 and (not tilts or i in tilts or dof[i] == "uz")]
+        if tilts:
+            # the free tilt turns about the axis point that does not move
+            v = N[:, int(np.argmax(np.abs(N[tilts[0]])))] / scale
+            idx = list(self.rotor_index)
+            t = idx.index(4) if 4 in idx and abs(v[idx.index(4)]) > 0 else idx.index(3)
+            if 4 in idx and t == idx.index(4):
+                zp = -v[idx.index(0)] / v[t]
+            else:
+                zp = v[idx.index(1)] / v[t]
+            names[-1] += f" (a tilt about the axis point z = {zp:.6g} m)"
         return ", ".join(names)
 
 

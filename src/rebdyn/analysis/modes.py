@@ -1,0 +1,274 @@
+"""Linear analysis of a rotor on several supports: modes, whirl, Campbell diagram,
+critical speeds (``docs/supports.md``, "Linear analysis").
+
+The system is linearised about its static equilibrium (Eq. S5)::
+
+    M q'' + (C + G(w)) q' + K q = 0,
+    K = sum_s B_s^T Kbar_s B_s + Kh,   C = sum_s B_s^T C_s B_s + Ch + alpha M + beta K
+
+with ``Kbar_s`` the support's tangent stiffness averaged over its element-pass
+cycle (:func:`rebdyn.assembly.cycle_averaged_stiffness`), ``C_s`` the damping of a
+linear support and ``G`` the gyroscopic matrix at shaft speed ``w``. The
+eigenvalues ``lambda`` of the first-order form with ``Im lambda > 0`` are the
+modes: frequency ``Im lambda / 2 pi`` (damped), damping ratio
+``-Re lambda / |lambda|``. Overdamped (real) eigenvalues are not modes and are
+left out.
+
+- **Whirl**: the sense of rotation of the x-y orbits, from the kinetic-energy
+  weighted ``h = sum m_k Im(X_k conj(Y_k))`` over the rotor translation
+  ``(ux, uy)``, the tilt seen as the orbit ``(theta_y, -theta_x)`` (weight Ib)
+  and each housing: ``h > 0`` turns from +x to +y like the shaft, forward.
+  Where two modes share a frequency (an isotropic rotor at rest) their basis
+  is rotated to the circular pair that diagonalises ``h``.
+- **Kind**: the largest share of the kinetic energy ``m_k |q_k|^2``:
+  ``translational`` (ux, uy), ``axial`` (uz), ``conical`` (tilts), ``housing``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..assembly import Layout, cycle_averaged_stiffness, static_equilibrium
+from ..errors import InputError
+from ..supports import SupportedRotor
+
+__all__ = ["LinearSystem", "Mode", "linearise", "modes_at", "campbell", "Campbell",
+           "unbalance_response"]
+
+
+@dataclass(frozen=True)
+class LinearSystem:
+    """Matrices of Eq. S5 (n x n) and what they came from."""
+
+    system: SupportedRotor
+    layout: Layout
+    equilibrium: object
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    kbar: list
+
+    def gyroscopic(self, speed: float) -> np.ndarray:
+        return self.layout.gyroscopic(speed)
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode at one speed (SI): ``frequency`` Hz, ``damping_ratio``,
+    ``whirl`` (forward/backward), ``kind``, ``eigenvalue`` (rad/s) and the
+    complex ``shape`` over the system DOFs."""
+
+    speed: float
+    frequency: float
+    damping_ratio: float
+    whirl: str
+    kind: str
+    eigenvalue: complex
+    shape: np.ndarray
+
+    def to_dict(self) -> dict:
+        return {"speed": float(self.speed), "frequency": float(self.frequency),
+                "damping_ratio": float(self.damping_ratio), "whirl": self.whirl,
+                "kind": self.kind}
+
+
+def linearise(system: SupportedRotor, cycle_points: int = 64) -> LinearSystem:
+    """The matrices of Eq. S5 about the static equilibrium."""
+    layout = Layout(system)
+    eq = static_equilibrium(system)
+    kbar = cycle_averaged_stiffness(system, eq, cycle_points)
+    Kh, Ch = layout.housing_matrices()
+    K = layout.assemble(kbar) + Kh
+    Cs = [getattr(s.bearing, "damping", None) for s in system.supports]
+    C = layout.assemble([np.zeros((5, 5)) if c is None else c for c in Cs]) + Ch
+    M = layout.mass_matrix()
+    C = C + system.alpha * M + system.beta * K
+    return LinearSystem(system, layout, eq, M, K, C, kbar)
+
+
+def _groups(layout: Layout):
+    """(name, indices) of the kinetic-energy groups and the x-y pairs of the whirl
+    form: list of (ix, iy, sign) with the orbit (q[ix], sign * q[iy])."""
+    idx = list(layout.rotor_index)
+    groups = {"translational": [], "axial": [], "conical": [], "housing": []}
+    pairs = []
+    for i, d in enumerate(idx):
+        groups[("translational", "translational", "axial", "conical", "conical")[d]].append(i)
+    if 0 in idx and 1 in idx:
+        pairs.append((idx.index(0), idx.index(1), 1.0))
+    if 3 in idx and 4 in idx:
+        pairs.append((idx.index(4), idx.index(3), -1.0))  # orbit (theta_y, -theta_x)
+    for off in layout.housing_offset:
+        if off >= 0:
+            groups["housing"] += [int(off), int(off) + 1]
+            pairs.append((int(off), int(off) + 1, 1.0))
+    return groups, pairs
+
+
+def _whirl_form(n: int, M: np.ndarray, pairs) -> np.ndarray:
+    """Hermitian H with ``v^H H v = sum m Im(X conj(Y) sign)``."""
+    H = np.zeros((n, n), dtype=complex)
+    for ix, iy, sign in pairs:
+        m = M[ix, ix]
+        # Im(X conj(Y)) = (X conj(Y) - conj(X) Y) / 2i
+        H[iy, ix] += sign * m / 2j
+        H[ix, iy] -= sign * m / 2j
+    return H
+
+
+def modes_at(lin: LinearSystem, speed: float, *, degenerate: float = 1e-7) -> list[Mode]:
+    """The modes at shaft speed ``speed`` (rad/s), by increasing frequency."""
+    M, K, C = lin.mass, lin.stiffness, lin.damping
+    n = M.shape[0]
+    G = lin.gyroscopic(speed)
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ (C + G)]])
+    lam, vec = np.linalg.eig(A)
+    keep = np.flatnonzero(lam.imag > 1e-9 * np.maximum(np.abs(lam), 1e-300))
+    keep = keep[np.argsort(lam[keep].imag)]
+    lam = lam[keep]
+    shapes = vec[:n, keep]
+    groups, pairs = _groups(lin.layout)
+    H = _whirl_form(n, M, pairs)
+    # rotate degenerate clusters to the basis that diagonalises the whirl form
+    i = 0
+    while i < len(lam):
+        j = i + 1
+        while j < len(lam) and abs(lam[j] - lam[i]) <= degenerate * max(abs(lam[i]), 1e-300):
+            j += 1
+        if j - i > 1:
+            Q, _ = np.linalg.qr(shapes[:, i:j])
+            w, U = np.linalg.eigh(Q.conj().T @ H @ Q)
+            shapes[:, i:j] = Q @ U
+        i = j
+    out = []
+    for k in range(len(lam)):
+        v = shapes[:, k]
+        h = float(np.real(v.conj() @ H @ v))
+        e = np.real(np.diag(M)) * np.abs(v) ** 2
+        shares = {g: float(e[ix].sum()) for g, ix in groups.items() if ix}
+        kind = max(shares, key=shares.get)
+        scale = float(np.sum(e)) or 1.0
+        whirl = "forward" if h > 1e-9 * scale else "backward" if h < -1e-9 * scale else "planar"
+        lk = complex(lam[k])
+        out.append(Mode(float(speed), lk.imag / (2 * np.pi), -lk.real / abs(lk) + 0.0, whirl, kind,
+                        lk, v / np.sqrt(scale)))
+    return out
+
+
+def _speeds(speeds) -> np.ndarray:
+    s = np.asarray(speeds, dtype=float).ravel()
+    if s.size == 0 or not np.all(np.isfinite(s)) or np.any(s < 0):
+        raise InputError(f"speeds = {list(s)!r} are invalid: give finite speeds >= 0 rad/s")
+    return np.sort(s)
+
+
+@dataclass(frozen=True)
+class Campbell:
+    """Campbell diagram data (SI: speeds rad/s, frequencies Hz).
+
+    Attributes
+    ----------
+    speeds : ndarray (n,)
+    frequencies : ndarray (n, m)
+        The m modes at each speed, by increasing frequency (NaN where fewer).
+    whirl, kind : ndarray of str (n, m)
+    damping_ratio : ndarray (n, m)
+    lines : dict
+        Excitation line name -> order (frequency over shaft frequency): ``1x``,
+        and ``fb(S)``, ``2fb(S)`` of each rolling support S.
+    critical_speeds : list of dict
+        ``{"line", "order", "mode", "speed", "frequency", "whirl", "kind"}``.
+    """
+
+    speeds: np.ndarray
+    frequencies: np.ndarray
+    damping_ratio: np.ndarray
+    whirl: np.ndarray
+    kind: np.ndarray
+    lines: dict
+    critical_speeds: list
+    modes: list
+
+
+def excitation_lines(system: SupportedRotor) -> dict:
+    """``1x`` and the element-pass ``fb`` and ``2fb`` of each rolling support."""
+    lines = {"1x": 1.0}
+    for s in system.supports:
+        if s.rolling:
+            lines[f"fb({s.name})"] = s.pass_order
+            lines[f"2fb({s.name})"] = 2 * s.pass_order
+    return lines
+
+
+def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = 64,
+             refine: int = 50) -> Campbell:
+    """Modes at each speed and the crossings of each mode with each excitation line.
+
+    A crossing is a sign change of ``f_k(w) - order w / 2 pi`` between two
+    listed speeds for the k-th frequency (sorted frequencies are continuous in
+    w, so every branch crossing is found), refined by bisection on the
+    eigenvalues themselves (``refine`` halvings).
+    """
+    lin = system if isinstance(system, LinearSystem) else linearise(system, cycle_points)
+    s = _speeds(speeds)
+    all_modes = [modes_at(lin, w) for w in s]
+    m = max(len(x) for x in all_modes)
+    F = np.full((len(s), m), np.nan)
+    Z = np.full((len(s), m), np.nan)
+    Wh = np.full((len(s), m), "", dtype=object)
+    Kd = np.full((len(s), m), "", dtype=object)
+    for i, ms in enumerate(all_modes):
+        for k, md in enumerate(ms):
+            F[i, k], Z[i, k], Wh[i, k], Kd[i, k] = md.frequency, md.damping_ratio, md.whirl, md.kind
+    lines = excitation_lines(lin.system)
+    crit = []
+    for name, order in lines.items():
+        for k in range(m):
+            g = F[:, k] - order * s / (2 * np.pi)
+            for i in range(len(s) - 1):
+                if not (np.isfinite(g[i]) and np.isfinite(g[i + 1])) or g[i] * g[i + 1] > 0:
+                    continue
+                if g[i] == 0 and i > 0:
+                    continue  # counted as the end of the previous interval
+                md = _bisect(lin, k, order, s[i], s[i + 1], g[i], refine)
+                if md is not None:
+                    crit.append({"line": name, "order": order, "mode": k,
+                                 "speed": md.speed, "frequency": md.frequency,
+                                 "whirl": md.whirl, "kind": md.kind})
+    crit.sort(key=lambda c: c["speed"])
+    return Campbell(s, F, Z, Wh, Kd, lines, crit, all_modes)
+
+
+def _bisect(lin, k, order, a, b, ga, refine):
+    def g(w):
+        ms = modes_at(lin, w)
+        return (ms[k].frequency - order * w / (2 * np.pi), ms[k]) if k < len(ms) else (np.nan,
+                                                                                       None)
+    if ga == 0:
+        return g(a)[1]
+    for _ in range(refine):
+        c = 0.5 * (a + b)
+        gc, _ = g(c)
+        if not np.isfinite(gc):
+            return None
+        if gc * ga > 0:
+            a, ga = c, gc
+        else:
+            b = c
+        if b - a <= 1e-12 * max(b, 1.0):
+            break
+    return g(0.5 * (a + b))[1]
+
+
+def unbalance_response(lin: LinearSystem, speed: float) -> np.ndarray:
+    """Complex amplitude ``Q`` (n,) of the steady response ``Re(Q e^{i w t})`` to the
+    rotor's unbalance planes at shaft speed ``w`` (classical forcing,
+    :meth:`rebdyn.supports.UnbalancePlane.forcing`):
+    ``(K - w^2 M + i w (C + G(w))) Q = F``."""
+    F5 = sum((p.forcing(speed) for p in lin.system.unbalance), np.zeros(5, dtype=complex))
+    F = lin.layout.P.T @ F5
+    D = lin.stiffness - speed**2 * lin.mass + 1j * speed * (lin.damping + lin.gyroscopic(speed))
+    return np.linalg.solve(D, F)

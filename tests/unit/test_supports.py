@@ -1,0 +1,245 @@
+"""A rotor on several supports: kinematics, load sharing, equilibrium, bad input."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from rebdyn.assembly import Layout, cycle_averaged_stiffness, static_equilibrium
+from rebdyn.bearings import build_model
+from rebdyn.bearings.linear import LinearBearing, linear_bearing
+from rebdyn.errors import InputError
+from rebdyn.rotor import Disk, Rotor, shaft_and_disks
+from rebdyn.supports import (
+    GRAVITY,
+    Housing,
+    Loads,
+    PointLoad,
+    Support,
+    SupportedRotor,
+    location_matrix,
+)
+
+ROTOR = Rotor(10.0, 0.2, 0.05)
+
+
+def lin(kx, ky=None):
+    return LinearBearing(np.diag([kx, kx if ky is None else ky]))
+
+
+def balance(system, eq):
+    """Residual of the rotor's force and moment balance, f - sum T^T W_s (5,)."""
+    f = system.loads.rotor_vector(system.rotor.mass)
+    for s, W in zip(system.supports, eq.reactions, strict=True):
+        f = f - location_matrix(s.z).T @ W
+    return f
+
+
+@given(st.floats(-1, 1), st.floats(-1, 1), st.floats(-0.5, 0.5), st.floats(-0.5, 0.5),
+       st.floats(-2, 2))
+def test_location_matrix_is_the_small_rotation_of_the_axis(ux, uy, tx, ty, z):
+    """T(z) u = translation + theta x r for the axis point r = (0, 0, z)."""
+    theta = np.array([tx, ty, 0.0]) * 1e-3
+    r = np.array([0.0, 0.0, z])
+    u = np.array([ux, uy, 0.3, tx * 1e-3, ty * 1e-3])
+    moved = np.array([ux, uy, 0.3]) + np.cross(theta, r)
+    d = location_matrix(z) @ u
+    np.testing.assert_allclose(d[:3], moved, atol=1e-15)
+    # reactions: T^T W carries the moment r x F of the support's force
+    F = np.array([3.0, -2.0, 1.0])
+    W5 = location_matrix(z).T @ np.concatenate([F, [0.0, 0.0]])
+    np.testing.assert_allclose(W5[3:], np.cross(r, F)[:2], atol=1e-14)
+
+
+def test_lever_rule_two_linear_supports():
+    a, b = -0.1, 0.2
+    s = SupportedRotor(ROTOR, [Support("A", a, lin(1e7)), Support("B", b, lin(3e7))],
+                       Loads(force=(200.0, -1000.0, 0.0), points=(PointLoad(0.05, fy=-500.0),)))
+    eq = static_equilibrium(s)
+    # lever rule about A: RB (b - a) = F_cm (0 - a) + F_p (0.05 - a)
+    RBy = (-1000.0 * (0 - a) - 500.0 * (0.05 - a)) / (b - a)
+    RAy = -1500.0 - RBy
+    RBx = 200.0 * (0 - a) / (b - a)
+    assert eq.reactions[1, 1] == pytest.approx(RBy, rel=1e-9)
+    assert eq.reactions[0, 1] == pytest.approx(RAy, rel=1e-9)
+    assert eq.reactions[1, 0] == pytest.approx(RBx, rel=1e-9)
+    assert eq.reactions[0, 0] == pytest.approx(200.0 - RBx, rel=1e-9)
+
+
+def test_lever_rule_two_roller_bearings_within_their_tilt_stiffness(nu306):
+    """On rolling bearings the supports also carry moments (their tilt
+    stiffness): the forces follow the lever rule up to those moments / span."""
+    m = build_model(nu306)
+    a, b = -0.08, 0.12
+    s = SupportedRotor(ROTOR, [Support("A", a, m, cage_angle=math.pi / 2),
+                               Support("B", b, m, cage_angle=math.pi / 2)],
+                       Loads(force=(0.0, -2000.0, 0.0)))
+    eq = static_equilibrium(s)
+    np.testing.assert_allclose(balance(s, eq), 0.0, atol=1e-9 * 2000)
+    RBy = -2000.0 * (0 - a) / (b - a)
+    moments = abs(eq.reactions[0, 3]) + abs(eq.reactions[1, 3])
+    assert moments > 0  # the rollers do carry moments
+    assert abs(eq.reactions[1, 1] - RBy) <= moments / (b - a) * (1 + 1e-9) + 1e-9
+    assert moments / (b - a) < 0.01 * 2000  # and they are small beside the load
+
+
+def test_three_supports_indeterminate_against_hand_solution():
+    """Three springs k_i at z_i under a load F at the centre of mass: with
+    S_j = sum k_i z_i^j, uy S0 - thx S1 = F and uy S1 - thx S2 = 0 (moments)."""
+    k = np.array([1e7, 2e7, 1.5e7])
+    z = np.array([-0.2, 0.05, 0.3])
+    F = -1000.0
+    s = SupportedRotor(ROTOR, [Support(n, zi, lin(ki)) for n, zi, ki in zip("ABC", z, k,
+                                                                         strict=True)],
+                       Loads(force=(0.0, F, 0.0)))
+    eq = static_equilibrium(s)
+    S0, S1, S2 = k.sum(), (k * z).sum(), (k * z * z).sum()
+    uy = F * S2 / (S0 * S2 - S1 * S1)
+    thx = uy * S1 / S2
+    R = k * (uy - z * thx)
+    np.testing.assert_allclose(eq.reactions[:, 1], R, rtol=1e-10)
+    assert eq.rotor[1] == pytest.approx(uy, rel=1e-10)
+    assert eq.rotor[3] == pytest.approx(thx, rel=1e-10)
+
+
+@given(st.lists(st.tuples(st.floats(-0.4, 0.4), st.floats(1e6, 1e9)), min_size=2, max_size=4,
+                unique_by=lambda t: round(t[0], 2)),
+       st.floats(-5e3, 5e3), st.floats(-5e3, 5e3), st.floats(-300, 300), st.floats(-0.5, 0.5),
+       st.booleans())
+def test_equilibrium_balances_forces_and_moments(sup, fx, fy, mx, zp, gravity):
+    if max(z for z, _ in sup) - min(z for z, _ in sup) < 0.02:
+        return
+    supports = [Support(f"S{i}", z, lin(k, 2 * k)) for i, (z, k) in enumerate(sup)]
+    s = SupportedRotor(ROTOR, supports,
+                       Loads(force=(fx, fy, 0.0), moment=(mx, 0.0),
+                             points=(PointLoad(zp, fx=0.3 * fy, fy=fx),), gravity=gravity))
+    eq = static_equilibrium(s)
+    W = s.loads.rotor_vector(ROTOR.mass)
+    r = balance(s, eq)
+    scale = np.abs(W[:2]).sum() + np.abs(W[3:]).sum() / 0.4 + 1.0
+    assert np.all(np.abs(r[:2]) <= 1e-9 * scale)
+    assert np.all(np.abs(r[3:]) <= 1e-9 * scale * 0.4)
+
+
+def test_housing_two_mass_statics():
+    k1, k2, mh = 1e7, 5e7, 1.5
+    s = SupportedRotor(ROTOR, [Support("A", 0.0, lin(k1), housing=Housing(mh, k2, k2))],
+                       Loads(force=(0.0, -1000.0, 0.0), gravity=True), dofs="planar")
+    eq = static_equilibrium(s)
+    Fr = -1000.0 - ROTOR.mass * GRAVITY
+    assert eq.housings[0, 1] == pytest.approx((Fr - mh * GRAVITY) / k2, rel=1e-10)
+    assert eq.rotor[1] == pytest.approx(Fr / k1 + (Fr - mh * GRAVITY) / k2, rel=1e-10)
+    assert eq.displacements[0, 1] == pytest.approx(Fr / k1, rel=1e-10)
+
+
+def test_paper_case_as_one_support_matches_build_system(nu306):
+    from rebdyn.system import build_system
+
+    rotor = Rotor.solid_shaft(2.14, 0.03)
+    model = build_model(nu306)
+    W = [0.0, 1500.0, 0.0, 0.0, 0.0]
+    ref = build_system(rotor, model, W, 1000.0, phi0=math.pi / 2)
+    for dofs in ("planar", "lateral"):
+        s = SupportedRotor(rotor, [Support("NU306", 0.0, model, cage_angle=math.pi / 2)],
+                           Loads(force=(0.0, 1500.0, 0.0)), dofs=dofs)
+        eq = static_equilibrium(s)
+        np.testing.assert_allclose(eq.rotor, ref.u_static, rtol=1e-10, atol=1e-18)
+        kbar = cycle_averaged_stiffness(s, eq)[0]
+        np.testing.assert_allclose(np.diag(kbar), ref.kbar, rtol=1e-9, atol=1e-6)
+
+
+def test_zero_load_inside_the_clearance_is_the_centre(nu306):
+    m = build_model(nu306)
+    s = SupportedRotor(ROTOR, [Support("A", -0.1, m), Support("B", 0.1, m)])
+    eq = static_equilibrium(s)
+    assert not np.any(eq.q)
+
+
+def test_shaft_and_disks_centre_of_mass_and_parallel_axis():
+    L, d, rho = 0.5, 0.04, 7850.0
+    ms = rho * math.pi * 0.02**2 * L
+    alone = shaft_and_disks(L, d)
+    ref = Rotor.solid_shaft(ms, d)
+    assert alone.rotor.transverse_inertia == pytest.approx(ref.transverse_inertia, rel=1e-12)
+    assert alone.ends == pytest.approx((-L / 2, L / 2))
+    disk = Disk(0.4, 6.0, 0.03, 0.015)
+    s = shaft_and_disks(L, d, [disk])
+    zc = (ms * L / 2 + 6.0 * 0.4) / (ms + 6.0)
+    assert s.centre_of_mass == pytest.approx(zc, rel=1e-12)
+    ib = ref.transverse_inertia + ms * (L / 2 - zc) ** 2 + 0.015 + 6.0 * (0.4 - zc) ** 2
+    assert s.rotor.transverse_inertia == pytest.approx(ib, rel=1e-12)
+    assert s.rotor.polar_inertia == pytest.approx(ref.polar_inertia + 0.03, rel=1e-12)
+
+
+def test_linear_bearing_from_unit_strings():
+    b = linear_bearing({"kxx": "1e7 N/m", "kyy": "2e7 N/m", "kxy": 1e6, "cxx": "200 N s/m"})
+    assert b.stiffness[0, 0] == 1e7 and b.stiffness[1, 1] == 2e7 and b.stiffness[0, 1] == 1e6
+    assert b.damping[0, 0] == 200.0
+    assert b.supported == (True, True, False, False, False)
+    np.testing.assert_allclose(b.reaction([1e-6, 0, 0, 0, 0]), [10.0, 0, 0, 0, 0])
+
+
+def one_line(excinfo):
+    msg = str(excinfo.value)
+    assert "\n" not in msg and len(msg) < 300
+    return msg
+
+
+def test_bad_input_two_supports_at_one_position():
+    with pytest.raises(InputError) as e:
+        SupportedRotor(ROTOR, [Support("A", 0.1, lin(1e7)), Support("B", 0.1, lin(1e7))])
+    assert "z = 0.1" in one_line(e)
+
+
+def test_bad_input_support_outside_the_shaft():
+    sh = shaft_and_disks(0.3, 0.03)
+    with pytest.raises(InputError) as e:
+        SupportedRotor(sh.rotor, [Support("A", -0.1, lin(1e7)), Support("B", 0.2, lin(1e7))],
+                       ends=sh.ends)
+    assert "'B'" in one_line(e) and "outside the shaft" in str(e.value)
+
+
+def test_bad_input_rigid_body_mode_left_free():
+    with pytest.raises(InputError) as e:  # one spring support: nothing holds the tilts
+        SupportedRotor(ROTOR, [Support("A", 0.1, lin(1e7))], Loads(moment=(5.0, 0.0)))
+    assert "theta_x" in one_line(e) and "theta_y" in str(e.value)
+    with pytest.raises(InputError) as e:  # an NU roller bearing carries no axial load
+        from rebdyn.bearings import catalogue
+
+        m = build_model(catalogue.get("NU306 ECJ"))
+        SupportedRotor(ROTOR, [Support("A", -0.1, m), Support("B", 0.1, m)],
+                       Loads(force=(0.0, 0.0, 50.0)), dofs="all")
+    assert "uz" in one_line(e)
+    # the planar set leaves the tilts out: one spring support is then fine
+    SupportedRotor(ROTOR, [Support("A", 0.0, lin(1e7))], dofs="planar")
+
+
+def test_bad_input_negative_direct_stiffness():
+    with pytest.raises(InputError) as e:
+        linear_bearing({"kxx": "1e7 N/m", "kyy": "-1e7 N/m"})
+    assert "uy" in one_line(e) and ">= 0" in str(e.value)
+
+
+def test_bad_input_dof_sets():
+    with pytest.raises(InputError) as e:
+        SupportedRotor(ROTOR, [Support("A", 0.1, lin(1e7))], dofs="planar")
+    assert "'A'" in one_line(e)
+    with pytest.raises(InputError) as e:
+        SupportedRotor(ROTOR, [Support("A", -0.1, lin(1e7)), Support("B", 0.1, lin(1e7))],
+                       Loads(force=(0.0, 0.0, 10.0)))
+    assert "Fz" in one_line(e)
+    with pytest.raises(InputError):
+        SupportedRotor(ROTOR, [Support("A", 0.0, lin(1e7))], dofs="wobbly")
+
+
+def test_layout_offsets_for_packing():
+    s = SupportedRotor(ROTOR, [Support("A", -0.1, lin(1e7), housing=Housing(1.0, 1e8, 1e8)),
+                               Support("B", 0.1, lin(1e7))])
+    lay = Layout(s)
+    assert lay.n == 6 and lay.housing_offset.tolist() == [4, -1]
+    assert s.dof_names()[4:] == ["A.housing_x", "A.housing_y"]
+    q = np.array([1.0, 2.0, 0.01, 0.02, 0.5, 0.25])
+    d = lay.B[0] @ q
+    np.testing.assert_allclose(d[:2], [1.0 - 0.1 * 0.02 - 0.5, 2.0 + 0.1 * 0.01 - 0.25])
