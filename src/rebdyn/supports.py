@@ -178,13 +178,17 @@ class PointLoad:
 
 @dataclass(frozen=True)
 class UnbalancePlane:
-    """An unbalance ``amount = m_u e`` (kg m) at axial position ``z`` and angle
-    ``angle`` (rad, from the y axis like the shaft angle of :mod:`rebdyn.rotor`).
+    """An unbalance ``amount = m_u e`` (kg m) at axial position ``z``, at angle
+    ``angle`` (rad) from +x towards +y in the shaft's frame.
 
-    Its force at shaft speed ``w`` and shaft angle ``theta`` is
-    ``amount w^2 [sin(theta + angle), cos(theta + angle)]`` (the classical
-    model); two planes of opposite angle at different ``z`` make a couple
-    unbalance, which excites the conical modes.
+    The shaft spins in the +z sense (from +x towards +y, like the cage of
+    :mod:`rebdyn.bearings.kernels` and the gyroscopic matrix of Eq. 1), so at
+    shaft speed ``w`` and shaft angle ``theta`` its force is
+    ``amount w^2 [cos(theta + angle), sin(theta + angle)]`` (the classical
+    model), a forward-rotating force. Two planes of opposite angle at different
+    ``z`` make a couple unbalance, which excites the conical modes. (The
+    single-bearing :func:`rebdyn.rotor.unbalance_force` measures its shaft angle
+    from +y towards +x, the other sense: ``docs/supports.md``.)
     """
 
     z: float
@@ -198,10 +202,10 @@ class UnbalancePlane:
 
     def forcing(self, speed: float) -> np.ndarray:
         """Complex amplitude F (5,) on the rotor DOFs with force ``Re(F e^{i w t})``
-        at shaft angle ``w t``: ``x: -i U w^2 e^{i angle}``, ``y: U w^2 e^{i angle}``,
+        at shaft angle ``w t``: ``x: U w^2 e^{i angle}``, ``y: -i U w^2 e^{i angle}``,
         through ``T(z)^T``."""
         a = self.amount * speed * speed * np.exp(1j * self.angle)
-        f = np.array([-1j * a, a, 0.0, 0.0, 0.0], dtype=complex)
+        f = np.array([a, -1j * a, 0.0, 0.0, 0.0], dtype=complex)
         return location_matrix(self.z).T @ f
 
 

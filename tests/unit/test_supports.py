@@ -243,3 +243,15 @@ def test_layout_offsets_for_packing():
     q = np.array([1.0, 2.0, 0.01, 0.02, 0.5, 0.25])
     d = lay.B[0] @ q
     np.testing.assert_allclose(d[:2], [1.0 - 0.1 * 0.02 - 0.5, 2.0 + 0.1 * 0.01 - 0.25])
+
+
+def test_unbalance_force_turns_with_the_shaft_from_x_to_y():
+    from rebdyn.supports import UnbalancePlane
+
+    p = UnbalancePlane(0.0, 2e-4, angle=0.3)
+    w = 500.0
+    F = p.forcing(w)
+    for th in (0.0, 0.7, 2.0):
+        f = np.real(F * np.exp(1j * th))
+        np.testing.assert_allclose(f[:2], 2e-4 * w * w * np.array([math.cos(th + 0.3),
+                                                                    math.sin(th + 0.3)]))
