@@ -17,7 +17,10 @@ left out.
 - **Whirl**: the sense of rotation of the x-y orbits, from the kinetic-energy
   weighted ``h = sum m_k Im(X_k conj(Y_k))`` over the rotor translation
   ``(ux, uy)``, the tilt seen as the orbit ``(theta_y, -theta_x)`` (weight Ib)
-  and each housing: ``h > 0`` turns from +x to +y like the shaft, forward.
+  and each housing: ``h > 0`` turns from +x to +y like the shaft, forward;
+  ``planar`` when ``|h|`` is below 1e-6 of its value for circular orbits
+  (straight-line orbits: an anisotropic rotor at rest), ``none`` without
+  x-y motion.
   Where two modes share a frequency (an isotropic rotor at rest) their basis
   is rotated to the circular pair that diagonalises ``h``.
 - **Kind**: the largest share of the kinetic energy ``m_k |q_k|^2``:
@@ -151,11 +154,24 @@ def modes_at(lin: LinearSystem, speed: float, *, degenerate: float = 1e-7) -> li
         shares = {g: float(e[ix].sum()) for g, ix in groups.items() if ix}
         kind = max(shares, key=shares.get)
         scale = float(np.sum(e)) or 1.0
-        whirl = "forward" if h > 1e-9 * scale else "backward" if h < -1e-9 * scale else "planar"
+        whirl = _whirl(h, v, M, pairs, scale)
         lk = complex(lam[k])
         out.append(Mode(float(speed), lk.imag / (2 * np.pi), -lk.real / abs(lk) + 0.0, whirl, kind,
                         lk, v / np.sqrt(scale)))
     return out
+
+
+def _whirl(h: float, v, M, pairs, energy: float) -> str:
+    """forward / backward from the sign of ``h`` over its circular value
+    ``sum m (|X|^2 + |Y|^2) / 2`` (1: a circle); ``planar`` for straight-line
+    orbits (|ratio| < 1e-6), ``none`` for a mode without x-y motion (axial)."""
+    circle = 0.5 * sum(M[ix, ix] * (abs(v[ix]) ** 2 + abs(v[iy]) ** 2) for ix, iy, _ in pairs)
+    if circle <= 1e-12 * energy:
+        return "none"
+    ratio = h / circle
+    if abs(ratio) < 1e-6:
+        return "planar"
+    return "forward" if ratio > 0 else "backward"
 
 
 def _speeds(speeds) -> np.ndarray:

@@ -13,6 +13,7 @@ import typer
 
 from ..errors import ComputationError, InputError
 from . import bearing_cmds, demo_cmd, plot_cmd, reproduce_cmd, run_cmds, study_cmd, sweep_cmd
+from .modes_cmd import register as register_modes
 
 __all__ = ["app", "main"]
 
@@ -36,6 +37,7 @@ reproduce_cmd.register(app)
 sweep_cmd.register(app)
 plot_cmd.register(app)
 study_cmd.register(app)
+register_modes(app)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,334 @@
+"""Case files with ``[[supports]]``: a rotor on several supports (``docs/supports.md``).
+
+A case that lists ``[[supports]]`` is read here; one with a single
+``[bearing]`` table by :mod:`rebdyn.cases.schema` (and
+:func:`supported_rotor_from_case` turns it into one support at the centre of
+mass). Values are SI numbers or unit strings, checked when the case is built;
+every error is one line naming the key (``supports[1].z``), the value and the
+rule.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from ..errors import InputError
+from ..units import to_si
+
+__all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
+           "supported_rotor_from_case", "parse_modes_speeds"]
+
+Num = float | int | str
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ShaftTable(_Strict):
+    length: Num
+    diameter: Num
+    density: Num = 7850.0
+
+
+class DiskTable(_Strict):
+    position: Num
+    mass: Num | None = None
+    polar_inertia: Num | None = None
+    diametral_inertia: Num | None = None
+    diameter: Num | None = None
+    width: Num | None = None
+
+
+class RotorTable(_Strict):
+    mass: Num | None = None
+    transverse_inertia: Num | None = None
+    polar_inertia: Num | None = None
+    shaft_diameter: Num | None = None
+    shaft: ShaftTable | None = None
+    disks: list[DiskTable] = []
+
+
+class HousingTable(_Strict):
+    mass: Num
+    kxx: Num
+    kyy: Num
+    cxx: Num = 0.0
+    cyy: Num = 0.0
+
+
+class SupportTable(_Strict):
+    name: str
+    z: Num
+    cage_angle: Num = 0.0
+    designation: str | None = None
+    file: str | None = None
+    table: str | None = None
+    definition: dict[str, Any] | None = None
+    clearance: Num | None = None
+    centrifugal: bool = False
+    linear: dict[str, Num] | None = None
+    housing: HousingTable | None = None
+
+
+class PointTable(_Strict):
+    z: Num
+    fx: Num = 0.0
+    fy: Num = 0.0
+    fz: Num = 0.0
+
+
+class LoadsTable(_Strict):
+    fx: Num = 0.0
+    fy: Num = 0.0
+    fz: Num = 0.0
+    mx: Num = 0.0
+    my: Num = 0.0
+    gravity: bool = False
+    points: list[PointTable] = []
+
+
+class PlaneTable(_Strict):
+    z: Num
+    amount: Num
+    angle: Num = 0.0
+
+
+class UnbalanceTable(_Strict):
+    planes: list[PlaneTable] = []
+
+
+class DampingTable(_Strict):
+    alpha: float = Field(0.0, ge=0)
+    beta: float = Field(0.0, ge=0)
+
+
+class ModelTable(_Strict):
+    dofs: Literal["planar", "lateral", "all"] = "lateral"
+    cycle_points: int = Field(64, ge=4)
+
+
+class ModesTable(_Strict):
+    speeds: str | list[Num] = "0:20000:41"
+
+
+class SupportsCase(_Strict):
+    """The layout of a ``[[supports]]`` case (tables of ``docs/supports.md``)."""
+
+    case: dict[str, Any] = {}
+    rotor: RotorTable
+    supports: list[SupportTable]
+    loads: LoadsTable = LoadsTable()
+    unbalance: UnbalanceTable = UnbalanceTable()
+    damping: DampingTable = DampingTable()
+    model: ModelTable = ModelTable()
+    modes: ModesTable = ModesTable()
+    speed: dict[str, Any] = {}
+
+    @model_validator(mode="after")
+    def _not_empty(self):
+        if not self.supports:
+            raise InputError("supports = [] is invalid: list at least one [[supports]] table")
+        return self
+
+
+def _si(value, unit: str, key: str) -> float:
+    """SI float of a number or a unit string in any unit convertible to ``unit``."""
+    if isinstance(value, bool):
+        raise InputError(f"{key} = {value!r} is invalid: it must be a number or a unit string")
+    if isinstance(value, int | float):
+        x = float(value)
+    else:
+        from ..units import _registry
+
+        try:
+            x = float(_registry().Quantity(value).to(unit).magnitude)
+        except Exception:
+            raise InputError(f"{key} = {value!r} is invalid: it must be in {unit}") from None
+    if not math.isfinite(x):
+        raise InputError(f"{key} = {value!r} is invalid: it must be finite")
+    return x
+
+
+def is_supports_mapping(data: dict) -> bool:
+    return "supports" in data
+
+
+def read_supports_case(spec: str, overrides: list[str] | None = None):
+    """``(SupportsCase, base folder)`` from a TOML file, or None if it has no
+    ``[[supports]]`` (then it is a single-bearing case for
+    :func:`rebdyn.cases.loader.read_case`)."""
+    from ..bearings.bearing_file import pydantic_error, read_toml
+    from .loader import _builtin_files, apply_overrides, builtin_text
+
+    if spec in _builtin_files():
+        data, base, where = tomllib.loads(builtin_text(spec)), None, f"case '{spec}'"
+    elif spec.lower().endswith(".toml") or Path(spec).exists():
+        data, base, where = read_toml(spec, "case file"), Path(spec).resolve().parent, str(spec)
+    else:
+        return None
+    if not is_supports_mapping(data):
+        return None
+    data = apply_overrides(data, overrides)
+    try:
+        return SupportsCase.model_validate(data), base
+    except ValidationError as exc:
+        raise pydantic_error(exc, where) from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+
+
+def _rotor(t: RotorTable):
+    from ..rotor import Disk, Rotor, shaft_and_disks
+
+    if t.shaft is not None:
+        if t.mass is not None or t.transverse_inertia is not None:
+            raise InputError("rotor: give either shaft (and disks) or mass and inertias, not both")
+        disks = []
+        for i, d in enumerate(t.disks):
+            k = f"rotor.disks[{i}]"
+            pos = _si(d.position, "m", f"{k}.position")
+            if d.diameter is not None:
+                disks.append(Disk.solid(pos, _si(d.diameter, "m", f"{k}.diameter"),
+                                        _si(d.width or 0.0, "m", f"{k}.width")))
+            elif None in (d.mass, d.polar_inertia, d.diametral_inertia):
+                raise InputError(f"{k}: give diameter and width, or mass, polar_inertia and "
+                                 "diametral_inertia")
+            else:
+                disks.append(Disk(pos, _si(d.mass, "kg", f"{k}.mass"),
+                                  _si(d.polar_inertia, "kg*m**2", f"{k}.polar_inertia"),
+                                  _si(d.diametral_inertia, "kg*m**2", f"{k}.diametral_inertia")))
+        s = t.shaft
+        sr = shaft_and_disks(_si(s.length, "m", "rotor.shaft.length"),
+                             _si(s.diameter, "m", "rotor.shaft.diameter"), disks,
+                             _si(s.density, "kg/m**3", "rotor.shaft.density"))
+        return sr.rotor, sr.ends
+    if t.disks:
+        raise InputError("rotor.disks needs rotor.shaft = {length, diameter}")
+    if t.mass is None:
+        raise InputError("rotor: give mass (and inertias), or shaft = {length, diameter}")
+    m = to_si(t.mass, "mass", "rotor.mass")
+    if (t.transverse_inertia is None) != (t.polar_inertia is None):
+        raise InputError("rotor: give both transverse_inertia and polar_inertia, or neither")
+    if t.transverse_inertia is not None:
+        return Rotor(m, to_si(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
+                     to_si(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
+    d = to_si(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
+    return Rotor.solid_shaft(m, d), None
+
+
+def _bearing(i: int, t: SupportTable, base, speed: float):
+    from ..bearings.linear import linear_bearing
+    from .loader import build_bearing
+    from .schema import BearingSection
+
+    k = f"supports[{i}]"
+    given = [n for n in ("designation", "file", "table", "definition", "linear")
+             if getattr(t, n) is not None]
+    if len(given) != 1:
+        raise InputError(f"{k} ({t.name!r}): give exactly one of designation, file, table, "
+                         f"definition or linear (got {', '.join(given) or 'none'})")
+    if t.linear is not None:
+        if t.clearance is not None or t.centrifugal:
+            raise InputError(f"{k}.linear has no clearance and no centrifugal loading: "
+                             "remove clearance/centrifugal")
+        return linear_bearing(t.linear, name=t.name, where=f"{k}.linear")
+    try:
+        section = BearingSection(designation=t.designation, file=t.file, table=t.table,
+                                 definition=t.definition, clearance=t.clearance,
+                                 centrifugal=t.centrifugal)
+    except (InputError, ValidationError) as exc:
+        raise InputError(f"{k}: {exc}".splitlines()[0]) from None
+    return build_bearing(SimpleNamespace(bearing=section), base, speed)
+
+
+def build_supported_rotor(case: SupportsCase, base: Path | None = None, dofs: str | None = None):
+    """The :class:`~rebdyn.supports.SupportedRotor` of a ``[[supports]]`` case."""
+    from ..supports import Housing, Loads, PointLoad, Support, SupportedRotor, UnbalancePlane
+
+    rotor, ends = _rotor(case.rotor)
+    speed = to_si(case.speed.get("shaft", 0.0), "angular_velocity", "speed.shaft")
+    supports = []
+    for i, t in enumerate(case.supports):
+        k = f"supports[{i}]"
+        h = None
+        if t.housing is not None:
+            ht = t.housing
+            h = Housing(_si(ht.mass, "kg", f"{k}.housing.mass"),
+                        _si(ht.kxx, "N/m", f"{k}.housing.kxx"),
+                        _si(ht.kyy, "N/m", f"{k}.housing.kyy"),
+                        _si(ht.cxx, "N*s/m", f"{k}.housing.cxx"),
+                        _si(ht.cyy, "N*s/m", f"{k}.housing.cyy"))
+        supports.append(Support(t.name, to_si(t.z, "length", f"{k}.z"), _bearing(i, t, base, speed),
+                                to_si(t.cage_angle, "angle", f"{k}.cage_angle"), h))
+    lt = case.loads
+    points = tuple(PointLoad(to_si(p.z, "length", f"loads.points[{j}].z"),
+                             *(to_si(getattr(p, c), "force", f"loads.points[{j}].{c}")
+                               for c in ("fx", "fy", "fz")))
+                   for j, p in enumerate(lt.points))
+    loads = Loads(tuple(to_si(getattr(lt, c), "force", f"loads.{c}") for c in ("fx", "fy", "fz")),
+                  tuple(to_si(getattr(lt, c), "moment", f"loads.{c}") for c in ("mx", "my")),
+                  points, lt.gravity)
+    planes = tuple(UnbalancePlane(to_si(p.z, "length", f"unbalance.planes[{j}].z"),
+                                  _si(p.amount, "kg*m", f"unbalance.planes[{j}].amount"),
+                                  to_si(p.angle, "angle", f"unbalance.planes[{j}].angle"))
+                   for j, p in enumerate(case.unbalance.planes))
+    return SupportedRotor(rotor, supports, loads, dofs or case.model.dofs, ends, planes,
+                          case.damping.alpha, case.damping.beta)
+
+
+def supported_rotor_from_case(case, base: Path | None = None, dofs: str | None = None):
+    """A single-``[bearing]`` case (:class:`rebdyn.cases.schema.Case`) as one support
+    at the centre of mass; DOF set ``planar`` for loads in x and y only, else
+    ``all`` (or ``lateral`` with no axial load)."""
+    from ..rotor import Rotor
+    from ..supports import Loads, Support, SupportedRotor
+    from .loader import build_bearing
+
+    speed = case.speed.si("shaft")
+    model = build_bearing(case, base, speed)
+    r = case.rotor
+    if r.transverse_inertia is not None:
+        rotor = Rotor(r.si("mass"), r.si("transverse_inertia"), r.si("polar_inertia"))
+    else:
+        rotor = Rotor.solid_shaft(r.si("mass"), r.si("shaft_diameter"))
+    W = case.loads.vector()
+    if dofs is None:
+        dofs = "planar" if not any(W[2:]) else ("lateral" if W[2] == 0 else "all")
+    name = str(getattr(model.bearing, "designation", "bearing"))
+    support = Support(name, 0.0, model, case.model.si("cage_angle"))
+    return SupportedRotor(rotor, [support], Loads(tuple(W[:3]), tuple(W[3:])), dofs,
+                          alpha=case.damping.si("alpha"), beta=case.damping.si("beta"))
+
+
+SPEEDS_HELP = "'START:STOP:COUNT' in rpm (e.g. '0:20000:41') or a list of speeds"
+
+
+def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
+    """Speeds in rad/s from ``"0:20000:41"`` (rpm, START >= 0) or a list of values."""
+    import numpy as np
+
+    if isinstance(spec, str):
+        parts = spec.split(":")
+        try:
+            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+            if len(parts) != 3:
+                raise ValueError
+        except (ValueError, IndexError):
+            raise InputError(f"{key} = {spec!r} is invalid: use {SPEEDS_HELP}") from None
+        if not (0 <= a < b and n >= 2 and math.isfinite(b)):
+            raise InputError(f"{key} = {spec!r} is invalid: need 0 <= START < STOP and "
+                             f"COUNT >= 2 ({SPEEDS_HELP})")
+        return list(np.linspace(a, b, n) * math.pi / 30.0)
+    if isinstance(spec, list | tuple) and spec:
+        out = [to_si(v, "angular_velocity", key) for v in spec]
+        if any(not (w >= 0) for w in out):
+            raise InputError(f"{key} = {spec!r} is invalid: every speed must be >= 0")
+        return out
+    raise InputError(f"{key} = {spec!r} is invalid: use {SPEEDS_HELP}")

@@ -1,0 +1,102 @@
+"""``rebdyn modes``: linear modes and the Campbell diagram of a case (docs/supports.md)."""
+
+from __future__ import annotations
+
+import math
+
+import typer
+
+from .common import print_json
+
+
+def modes_data(case: str, speeds: str | None = None, sets: list[str] | None = None,
+               dofs: str | None = None):
+    """``(SupportedRotor, Campbell, equilibrium)`` of a built-in case or TOML file."""
+    from ..analysis.modes import campbell, linearise
+    from ..cases.loader import read_case
+    from ..cases.supports import (
+        build_supported_rotor,
+        parse_modes_speeds,
+        read_supports_case,
+        supported_rotor_from_case,
+    )
+
+    got = read_supports_case(case, sets)
+    if got is not None:
+        sc, base = got
+        system = build_supported_rotor(sc, base, dofs)
+        spec = sc.modes.speeds if speeds is None else speeds
+        points = sc.model.cycle_points
+    else:
+        c, base = read_case(case, sets)
+        system = supported_rotor_from_case(c, base, dofs)
+        spec = "0:20000:41" if speeds is None else speeds
+        points = c.model.cycle_points
+    w = parse_modes_speeds(spec, "--speeds" if speeds is not None else "modes.speeds")
+    lin = linearise(system, points)
+    return system, campbell(lin, w), lin.equilibrium
+
+
+def to_json(system, c, eq) -> dict:
+    """The ``--json`` object of ``docs/supports.md`` (SI)."""
+    return {
+        "static": {"supports": [
+            {"name": s.name, "z": s.z, "reaction": eq.reactions[i].tolist(),
+             "displacement": eq.displacements[i].tolist()}
+            for i, s in enumerate(system.supports)]},
+        "speeds": c.speeds.tolist(),
+        "modes": [m.to_dict() for ms in c.modes for m in ms],
+        "critical_speeds": c.critical_speeds,
+    }
+
+
+def modes_cmd(
+    case: str = typer.Argument(..., help="Built-in case name or a TOML case file."),
+    speeds: str = typer.Option(None, help="Shaft speeds 'START:STOP:COUNT' in rpm "
+                               "(default: the case's [modes] speeds, else '0:20000:41')."),
+    dofs: str = typer.Option(None, help="DOF set: planar, lateral or all (default: the case's)."),
+    plot: str = typer.Option(None, help="Write the Campbell diagram (FILE.png, .svg, .pdf)."),
+    sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
+) -> None:
+    """Natural frequencies, whirl, mode kinds and critical speeds about the static equilibrium.
+
+    Example: rebdyn modes my-rotor.toml --speeds "0:20000:41" --plot campbell.png
+    """
+    system, c, eq = modes_data(case, speeds, sets, dofs)
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..plotting.bearing import save_figure
+        from ..plotting.modes import plot_campbell
+
+        ax = plot_campbell(c)
+        save_figure(ax.figure, plot)
+        plt.close(ax.figure)
+    if json_out:
+        print_json(to_json(system, c, eq))
+        return
+    print(f"static equilibrium ({system.dofs} DOFs, {len(system.supports)} supports):")
+    for i, s in enumerate(system.supports):
+        W = eq.reactions[i]
+        print(f"  {s.name:>12s}  z = {s.z * 1e3:8.2f} mm  Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N"
+              f"  Mx = {W[3]:8.3f} N m  My = {W[4]:8.3f} N m")
+    print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
+    for m in c.modes[0]:
+        print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+    if c.critical_speeds:
+        print("critical speeds:")
+        for x in c.critical_speeds:
+            print(f"  {x['speed'] * 30 / math.pi:10.0f} rpm  {x['line']:>10s}  "
+                  f"{x['frequency']:9.2f} Hz  {x['whirl']} {x['kind']}")
+    else:
+        print("no critical speed in the speed range")
+    if plot:
+        print(f"wrote {plot}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("modes")(modes_cmd)
