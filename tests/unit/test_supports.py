@@ -219,7 +219,10 @@ def test_bad_input_rigid_body_mode_left_free():
 def test_bad_input_negative_direct_stiffness():
     with pytest.raises(InputError) as e:
         linear_bearing({"kxx": "1e7 N/m", "kyy": "-1e7 N/m"})
-    assert "uy" in one_line(e) and ">= 0" in str(e.value)
+    assert "linear.kyy" in one_line(e) and ">= 0" in str(e.value)
+    with pytest.raises(InputError) as e:
+        LinearBearing(np.diag([1e7, -1e7]))
+    assert "uy" in one_line(e)
 
 
 def test_bad_input_dof_sets():

@@ -149,6 +149,9 @@ def linear_bearing(coefficients: dict, name: str = "linear",
         dim = {0: ("stiffness", "damping"), 1: ("force", "force_time"),
                2: ("moment", "moment_time")}[tilt][key[0] == "c"]
         x = _coef_si(value, dim, f"{where}.{key}")
+        if i == j and x < 0:
+            raise InputError(f"{where}.{key} = {value!r} is invalid: a direct "
+                             f"{'stiffness' if key[0] == 'k' else 'damping'} must be >= 0")
         (K if key[0] == "k" else C)[i, j] = x
     return LinearBearing(K, C, name=name)
 
