@@ -258,3 +258,39 @@ def test_unbalance_force_turns_with_the_shaft_from_x_to_y():
         f = np.real(F * np.exp(1j * th))
         np.testing.assert_allclose(f[:2], 2e-4 * w * w * np.array([math.cos(th + 0.3),
                                                                     math.sin(th + 0.3)]))
+
+
+def test_locating_ball_and_floating_roller_share_the_axial_load(nu306):
+    """All five DOFs: the axial load goes to the only bearing that carries it
+    (a deep-groove ball bearing); the radial loads follow the lever rule up to
+    the bearings' moments."""
+    from rebdyn.bearings import catalogue
+
+    ball = build_model(catalogue.get("6205"))
+    roller = build_model(nu306)
+    a, b = -0.1, 0.15
+    s = SupportedRotor(ROTOR, [Support("locating", a, ball), Support("floating", b, roller)],
+                       Loads(force=(0.0, -1500.0, 300.0)), dofs="all")
+    eq = static_equilibrium(s)
+    assert eq.reactions[0, 2] == pytest.approx(300.0, rel=1e-9)
+    assert eq.reactions[1, 2] == 0.0
+    np.testing.assert_allclose(balance(s, eq), 0.0, atol=1e-9 * 1500)
+    moments = np.abs(eq.reactions[:, 3]).sum()
+    RBy = -1500.0 * (0 - a) / (b - a)
+    assert abs(eq.reactions[1, 1] - RBy) <= moments / (b - a) * (1 + 1e-9) + 1e-9
+
+
+def test_three_roller_bearings_statically_indeterminate(nu306):
+    m = build_model(nu306)
+    s = SupportedRotor(ROTOR, [Support(n, z, m, cage_angle=0.3 * i) for i, (n, z) in
+                               enumerate((("A", -0.12), ("B", 0.02), ("C", 0.15)))],
+                       Loads(force=(400.0, -3000.0, 0.0), moment=(20.0, -5.0), gravity=True))
+    eq = static_equilibrium(s)
+    W = s.loads.rotor_vector(ROTOR.mass)
+    r = balance(s, eq)
+    assert np.all(np.abs(r[:2]) <= 1e-9 * np.abs(W).sum())
+    assert np.all(np.abs(r[3:]) <= 1e-9 * np.abs(W).sum() * 0.15)
+    # each bearing sees the rotor's motion at its own position (Eq. S1)
+    for sup, d in zip(s.supports, eq.displacements, strict=True):
+        np.testing.assert_allclose(d, location_matrix(sup.z) @ eq.rotor, rtol=0, atol=1e-18)
+    assert np.all(eq.reactions[:, 1] < 0)  # every bearing carries part of the load
