@@ -132,3 +132,27 @@ def test_roller_bearing_case_modes_and_fb_lines(nu306):
     order = nu306.elements * nu306.cage_ratio()
     assert c.lines["fb(A)"] == pytest.approx(order) and c.lines["2fb(B)"] == pytest.approx(
         2 * order)
+
+
+@given(st.lists(st.tuples(st.floats(-0.4, 0.4), st.floats(1e6, 1e9), st.floats(0.2, 5.0)),
+                min_size=2, max_size=4, unique_by=lambda t: round(t[0], 2)))
+def test_undamped_frequencies_at_rest_solve_the_generalised_eigenproblem(sup):
+    """At rest and without damping the modes are det(K - w^2 M) = 0, K
+    assembled by hand from T(z)^T diag(kx, ky) T(z) restricted to (ux, uy, thx, thy)."""
+    from scipy.linalg import eigh
+
+    if max(z for z, _, _ in sup) - min(z for z, _, _ in sup) < 0.02:
+        return
+    supports = [Support(f"S{i}", z, LinearBearing(np.diag([k, r * k])))
+                for i, (z, k, r) in enumerate(sup)]
+    s = SupportedRotor(Rotor(M, IB, IP), supports)
+    K = np.zeros((4, 4))
+    for z, k, r in sup:
+        # x = ux + z thy, y = uy - z thx on (ux, uy, thx, thy)
+        gx = np.array([1.0, 0.0, 0.0, z])
+        gy = np.array([0.0, 1.0, -z, 0.0])
+        K += k * np.outer(gx, gx) + r * k * np.outer(gy, gy)
+    w2 = eigh(K, np.diag([M, M, IB, IB]), eigvals_only=True)
+    f = np.sqrt(np.clip(w2, 0, None)) / (2 * math.pi)
+    got = [m.frequency for m in modes_at(linearise(s), 0.0)]
+    np.testing.assert_allclose(got, f, rtol=1e-7)

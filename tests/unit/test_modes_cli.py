@@ -131,3 +131,18 @@ linear = { kxx = "1e7 N/m", kyy = "1e7 N/m" }
     assert main(["modes", str(p)]) == 2
     err = capsys.readouterr().err
     assert "theta_x" in err and "not restrained" in err and err.count("\n") == 1
+
+
+def test_the_case_file_of_the_docs_runs(tmp_path, capsys):
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "supports.md").read_text(encoding="utf-8")
+    block = text.split("```toml\n")[1].split("```")[0]
+    p = tmp_path / "doc.toml"
+    p.write_text(block)
+    d = run_json(capsys, str(p), "--speeds", "0:20000:5")
+    fy = sum(s["reaction"][1] for s in d["static"]["supports"])
+    assert fy == pytest.approx(-1000.0 - 200.0 - 10.0 * 9.80665, rel=1e-9)
+    kinds = {m["kind"] for m in d["modes"]}
+    assert {"translational", "conical", "housing"} <= kinds
+    assert d["critical_speeds"]

@@ -294,3 +294,29 @@ def test_three_roller_bearings_statically_indeterminate(nu306):
     for sup, d in zip(s.supports, eq.displacements, strict=True):
         np.testing.assert_allclose(d, location_matrix(sup.z) @ eq.rotor, rtol=0, atol=1e-18)
     assert np.all(eq.reactions[:, 1] < 0)  # every bearing carries part of the load
+
+
+def test_tangent_stiffness_against_finite_differences(nu306):
+    """J of Eq. S4 is minus the derivative of the residual: central differences
+    of the generalised reaction sum_s B_s^T Wb_s(B_s q) + Kh q."""
+    m = build_model(nu306)
+    s = SupportedRotor(ROTOR, [Support("A", -0.1, m, 0.2, housing=Housing(2.0, 3e8, 4e8)),
+                               Support("B", 0.12, m, 1.1)],
+                       Loads(force=(500.0, -4000.0, 0.0), moment=(0.0, 3.0)))
+    eq = static_equilibrium(s)
+    lay = Layout(s)
+    Kh, _ = lay.housing_matrices()
+
+    def gen(q):
+        out = Kh @ q
+        for sup, B in zip(s.supports, lay.B, strict=True):
+            out = out + B.T @ sup.bearing.reaction(B @ q, sup.cage_angle)
+        return out
+
+    steps = np.where(lay.weights < 1, 1e-9 / lay.length, 1e-9)
+    J = np.zeros((lay.n, lay.n))
+    for i in range(lay.n):
+        e = np.zeros(lay.n)
+        e[i] = steps[i]
+        J[:, i] = (gen(eq.q + e) - gen(eq.q - e)) / (2 * steps[i])
+    np.testing.assert_allclose(eq.tangent, J, rtol=1e-5, atol=1e-6 * np.abs(J).max())
