@@ -282,6 +282,10 @@ class SupportedRotor:
             raise InputError(f"dofs = {self.dofs!r} is unknown: use one of {', '.join(DOF_SETS)}")
         if not isinstance(self.loads, Loads):
             raise InputError(f"loads of type {type(self.loads).__name__} is invalid: give Loads")
+        for p in self.unbalance:
+            if not isinstance(p, UnbalancePlane):
+                raise InputError(f"unbalance plane of type {type(p).__name__} is invalid: give "
+                                 "UnbalancePlane(z, amount, angle)")
         _finite("alpha", self.alpha, 0.0)
         _finite("beta", self.beta, 0.0)
         self._check_layout()

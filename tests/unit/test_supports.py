@@ -320,3 +320,15 @@ def test_tangent_stiffness_against_finite_differences(nu306):
         e[i] = steps[i]
         J[:, i] = (gen(eq.q + e) - gen(eq.q - e)) / (2 * steps[i])
     np.testing.assert_allclose(eq.tangent, J, rtol=1e-5, atol=1e-6 * np.abs(J).max())
+
+
+def test_five_by_five_linear_support_carries_the_axial_load():
+    ka = LinearBearing(np.diag([1e7, 1e7, 5e7, 0.0, 0.0]))
+    s = SupportedRotor(ROTOR, [Support("A", -0.1, ka), Support("B", 0.1, lin(2e7))],
+                       Loads(force=(0.0, 0.0, 250.0)), dofs="all")
+    eq = static_equilibrium(s)
+    assert eq.reactions[0, 2] == pytest.approx(250.0, rel=1e-12)
+    assert eq.rotor[2] == pytest.approx(250.0 / 5e7, rel=1e-12)
+    with pytest.raises(InputError) as e:
+        SupportedRotor(ROTOR, [Support("A", 0.0, lin(1e7))], unbalance=(0.1,), dofs="planar")
+    assert "UnbalancePlane" in one_line(e)

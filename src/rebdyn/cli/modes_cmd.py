@@ -87,6 +87,10 @@ def modes_cmd(
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
     for m in c.modes[0]:
         print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+    missing = len(system.dof_names()) - len(c.modes[0])
+    if missing > 0:
+        print(f"  ({missing} of {len(system.dof_names())} DOFs give no mode: no stiffness there "
+              "(a rolling support inside its clearance) or overdamped)")
     if c.critical_speeds:
         print("critical speeds:")
         for x in c.critical_speeds:
