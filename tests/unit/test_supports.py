@@ -145,9 +145,9 @@ def test_paper_case_as_one_support_matches_build_system(nu306):
         s = SupportedRotor(rotor, [Support("NU306", 0.0, model, cage_angle=math.pi / 2)],
                            Loads(force=(0.0, 1500.0, 0.0)), dofs=dofs)
         eq = static_equilibrium(s)
-        np.testing.assert_allclose(eq.rotor, ref.u_static, rtol=1e-10, atol=1e-18)
+        np.testing.assert_allclose(eq.rotor, ref.u_static, rtol=1e-12, atol=1e-20)
         kbar = cycle_averaged_stiffness(s, eq)[0]
-        np.testing.assert_allclose(np.diag(kbar), ref.kbar, rtol=1e-9, atol=1e-6)
+        np.testing.assert_allclose(np.diag(kbar), ref.kbar, rtol=1e-12, atol=1e-9)
 
 
 def test_zero_load_inside_the_clearance_is_the_centre(nu306):
@@ -332,3 +332,26 @@ def test_five_by_five_linear_support_carries_the_axial_load():
     with pytest.raises(InputError) as e:
         SupportedRotor(ROTOR, [Support("A", 0.0, lin(1e7))], unbalance=(0.1,), dofs="planar")
     assert "UnbalancePlane" in one_line(e)
+
+
+def test_lever_rule_on_two_table_bearings(tmp_path, nu306):
+    """A load-deflection table carries no moment: two table supports share a
+    load by the lever rule to 1e-6, like linear supports (each at its own cage
+    angle)."""
+    from rebdyn.bearings import load_table
+    from rebdyn.bearings.tables import table_from_model
+
+    model = build_model(nu306)
+    defl = np.concatenate([np.arange(0.0, 30.0, 5.0), np.arange(30.0, 110.0 + 1e-9, 1.0)]) * 1e-6
+    path = tmp_path / "nu306.csv"
+    table_from_model(model, defl, np.arange(24) * model.cage_period / 24, path=path)
+    tab = load_table(path)
+    a, b = -0.12, 0.08
+    s = SupportedRotor(ROTOR, [Support("A", a, tab, 0.1), Support("B", b, tab, 0.25)],
+                       Loads(force=(300.0, -4000.0, 0.0)))
+    eq = static_equilibrium(s)
+    for j, F in ((0, 300.0), (1, -4000.0)):
+        RB = F * (0 - a) / (b - a)
+        assert eq.reactions[1, j] == pytest.approx(RB, rel=1e-6)
+        assert eq.reactions[0, j] == pytest.approx(F - RB, rel=1e-6)
+    assert not np.any(eq.reactions[:, 2:])
