@@ -157,6 +157,7 @@ def _si(value, unit: str, key: str) -> float:
 
 
 def is_supports_mapping(data: dict) -> bool:
+    """True for a case mapping that lists ``[[supports]]``."""
     return "supports" in data
 
 
