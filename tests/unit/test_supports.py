@@ -355,3 +355,34 @@ def test_lever_rule_on_two_table_bearings(tmp_path, nu306):
         assert eq.reactions[1, j] == pytest.approx(RB, rel=1e-6)
         assert eq.reactions[0, j] == pytest.approx(F - RB, rel=1e-6)
     assert not np.any(eq.reactions[:, 2:])
+
+
+def test_packed_supports_evaluate_like_the_models(nu306):
+    """The flat arrays give each support's reaction through the compiled kernel
+    (rolling kinds) or K from fpar (linear), at the same bits."""
+    from rebdyn.bearings import catalogue, kernels
+    from rebdyn.bearings.linear import KIND_LINEAR
+    from rebdyn.supports_pack import pack_supports
+
+    roller, ball = build_model(nu306), build_model(catalogue.get("6205"))
+    lb = LinearBearing(np.diag([1e7, 2e7]), np.diag([10.0, 20.0]))
+    s = SupportedRotor(ROTOR, [Support("A", -0.1, roller, 0.4), Support("B", 0.05, lb,
+                                                                         housing=Housing(
+                                                                             1.0, 1e8, 2e8, 3.0,
+                                                                             4.0)),
+                               Support("C", 0.2, ball, 1.0)], dofs="all")
+    p = pack_supports(s)
+    assert p.kinds.tolist() == [kernels.KIND_ROLLER, KIND_LINEAR, kernels.KIND_BALL]
+    assert p.housing_offset.tolist() == [-1, 5, -1] and p.housing[1].tolist() == [1, 1e8, 2e8,
+                                                                                   3, 4]
+    u = np.array([20e-6, 35e-6, 1e-6, 1e-4, -2e-4])
+    for i, sup in enumerate(s.supports):
+        ip = p.ipar[p.ipar_offset[i]:p.ipar_offset[i + 1]]
+        fp = p.fpar[p.fpar_offset[i]:p.fpar_offset[i + 1]]
+        if p.kinds[i] == KIND_LINEAR:
+            np.testing.assert_array_equal(fp[:25].reshape(5, 5) @ u, sup.bearing.reaction(u))
+            np.testing.assert_array_equal(fp[25:].reshape(5, 5), sup.bearing.damping)
+            continue
+        W, K, q = np.zeros(5), np.zeros((5, 5)), np.zeros(p.elements[i])
+        kernels.bearing_eval(p.kinds[i], ip, fp, u, p.cage_angle[i], W, K, q, False)
+        np.testing.assert_array_equal(W, sup.bearing.reaction(u, sup.cage_angle))

@@ -63,6 +63,15 @@ def modes_cmd(
 
     Example: rebdyn modes my-rotor.toml --speeds "0:20000:41" --plot campbell.png
     """
+    if plot:
+        from pathlib import Path
+
+        from ..errors import InputError
+        from ..plotting.bearing import FIGURE_FORMATS
+
+        if Path(plot).suffix.lower() not in FIGURE_FORMATS:
+            raise InputError(f"--plot {plot!r} is invalid: the figure file must end in one of "
+                             f"{', '.join(FIGURE_FORMATS)}")
     system, c, eq = modes_data(case, speeds, sets, dofs)
     if plot:
         import matplotlib
