@@ -347,6 +347,13 @@ def _small_grid(force_unit="N", defl_unit="um", angle_unit="deg", perp=True, Z=1
     return rows
 
 
+def _regrid(rows, new_angles):
+    """The rows of a 3-angle grid with its cage angles replaced, in order."""
+    old = sorted({r[0] for r in rows})
+    to = dict(zip(old, new_angles, strict=True))
+    return [[to[r[0]], *r[1:]] for r in rows]
+
+
 def _csv(rows, header=None, meta=("# elements = 10", "# cage_ratio = 0.4")):
     header = header or "cage_angle [deg], deflection [um], force [N], force_perp [N]"
     lines = [*meta, header] + [", ".join(str(c) for c in r) for r in rows]
@@ -477,6 +484,22 @@ MALFORMED = {
         _mutate_rows(lambda r: r[6].__setitem__(3, 2.0)),
         "force_perp = 2 N at cage angle 12 deg, deflection 20 um where force = 0",
     ),
+    "part of the period": (
+        _csv(_regrid(_small_grid(), (0.0, 1.0, 2.0))),
+        "the 3 cage angles 0–2 deg, evenly spaced by 1 deg, cover only 3 deg of the "
+        "element-pass period 360/Z = 36 deg (Z = 10): a table must cover one whole period",
+    ),
+    "part of the period, uneven": (
+        _csv(_regrid(_small_grid(), (0.0, 1.0, 3.0))),
+        "the 3 cage angles 0–3 deg do not cover the element-pass period 360/Z = 36 deg (Z = 10): "
+        "the gap from the last angle round to the first (33 deg)",
+    ),
+    "wrong element count": (
+        _csv(_small_grid(), meta=("# elements = 3",)),
+        "cover only 36 deg of the element-pass period 360/Z = 120 deg (Z = 3): a table must "
+        "cover one whole period with its own spacing (its last angle one step short of 120 deg); "
+        "if they do span one period, that period implies Z = 10: check '# elements'",
+    ),
     "missing elements": (_csv(_small_grid(), meta=()), "number of elements is missing"),
     "bad elements": (
         _csv(_small_grid(), meta=("# elements = ten",)),
@@ -524,3 +547,90 @@ def test_bad_elements_argument(tmp_path):
     # elements passed as an argument overrides the metadata (period 36 deg -> 22.5 deg here)
     with pytest.raises(InputError, match="cage angle 24 deg is outside one period"):
         load_table(path, elements=16)
+
+
+# ---- coverage of one element-pass period ------------------------------------------------------
+
+
+def _synthetic(angles, elements):
+    """A valid radial table at the given cage angles (rad): F = k (r - 10 um)+ at every angle."""
+    d = np.linspace(0.0, 50e-6, 6)
+    f = np.tile(2e8 * np.maximum(d - 10e-6, 0.0), (len(angles), 1))
+    return LoadTable(d, np.asarray(angles), f, np.zeros_like(f), elements=elements)
+
+
+def test_partial_period_of_analytic_table_refused():
+    """The issue's table: NU306 ECJ (Z = 11, period 32.7 deg) tabulated over 0-2.7 deg only."""
+    a = np.radians(np.linspace(0.0, 2.7, 10))
+    with pytest.raises(InputError, match=r"cage angles 0–2\.7 deg, evenly spaced by 0\.3 deg, "
+                       r"cover only 3 deg of the element-pass period 360/Z = 32\.7273 deg"):
+        table_from_model(analytic(), DEFL, a)
+
+
+@given(
+    z=st.integers(3, 40),
+    n=st.integers(3, 48),
+    offset=st.floats(0.0, 0.99),
+)
+@SETTINGS
+def test_evenly_spaced_table_over_one_period_accepted(z, n, offset):
+    P = 2 * math.pi / z
+    t = _synthetic((np.arange(n) + offset) * P / n, z)
+    assert t.elements == z
+
+
+@given(
+    z=st.integers(3, 40),
+    n=st.integers(3, 48),
+    fraction=st.floats(0.05, 0.9),
+)
+@SETTINGS
+def test_evenly_spaced_table_over_part_of_the_period_refused(z, n, fraction):
+    P = 2 * math.pi / z
+    with pytest.raises(InputError, match="must cover one whole period"):
+        _synthetic(np.arange(n) * fraction * P / n, z)
+
+
+@given(
+    z_true=st.integers(3, 40),
+    z_claimed=st.integers(3, 40),
+    n=st.integers(3, 48),
+)
+@SETTINGS
+def test_wrong_element_count_refused(z_true, z_claimed, n):
+    """A table spanning its own period 360/Z_true with Z_claimed != Z_true elements is refused,
+    by the range rule (angles beyond 360/Z_claimed) or by the period rule, naming Z_true."""
+    if z_true == z_claimed:
+        return
+    a = np.arange(n) * (2 * math.pi / z_true) / n
+    with pytest.raises(InputError) as exc:
+        _synthetic(a, z_claimed)
+    msg = str(exc.value)
+    assert "outside one period" in msg or f"implies Z = {z_true}:" in msg, msg
+
+
+def test_element_count_against_table_period_changes_fb(tmp_path):
+    """'# elements = 3' on an 11-element table was accepted (fb 216 Hz instead of 793): refused,
+    and the right count loads with fb = Z fc."""
+    path = tmp_path / "nu306.csv"
+    t = table_from_model(analytic(), DEFL, angles(), path=path)
+    text = path.read_text().replace("# elements = 11", "# elements = 3")
+    bad = tmp_path / "bad.csv"
+    bad.write_text(text)
+    with pytest.raises(InputError, match="that period implies Z = 11: check '# elements'"):
+        load_table(bad)
+    assert load_table(path).elements == t.elements == 11
+
+
+def test_rounded_angles_and_uneven_covering_table_accepted(tmp_path):
+    # 24 angles of 32.73 deg written with 2 decimals, as a hand-made table would be
+    rows = []
+    for a in np.round(np.degrees(angles()), 2):
+        for d, f in ((0.0, 0.0), (30.0, 0.0), (40.0, 500.0), (50.0, 2000.0)):
+            rows.append([a, d, f, 0.0])
+    path = tmp_path / "rounded.csv"
+    path.write_text(_csv(rows, meta=("# elements = 11",)))
+    assert load_table(path).elements == 11
+    # uneven steps 10, 14 deg, wrap-around gap 12 deg: covers the 36 deg period
+    path.write_text(_csv(_regrid(_small_grid(), (0.0, 10.0, 24.0))))
+    assert load_table(path).elements == 10

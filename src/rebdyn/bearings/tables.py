@@ -64,6 +64,9 @@ MIN_DEFLECTIONS = 4
 MIN_ANGLES = 3
 #: a cage angle this close (relative to the period) to the period is its duplicate
 PERIOD_RTOL = 1e-5
+#: cage-angle steps this close (relative to the mean step) count as even; the
+#: coverage of one period is checked to this fraction of a step (see _check_coverage)
+COVER_RTOL = 0.05
 
 _META_RE = re.compile(r"^#\s*([A-Za-z_][A-Za-z0-9_ ]*?)\s*[=:]\s*(.*?)\s*$")
 _HEADER_RE = re.compile(r"^\s*([^\[\]]*?)\s*\[\s*([^\[\]]*?)\s*\]\s*$")
@@ -201,8 +204,9 @@ def validate_table(t: LoadTable) -> None:
 
     Rules: Z >= 3; at least 4 deflections and 3 cage angles; deflections
     strictly increasing and >= 0; cage angles strictly increasing in
-    [0, 360/Z) deg; all values finite; force >= 0; force zero at the first
-    deflection at every cage angle (the table must start where no element is
+    [0, 360/Z) deg and covering that period (:func:`_check_coverage`, which
+    also checks Z against the period of evenly spaced angles); all values
+    finite; force >= 0; force zero at the first deflection at every cage angle (the table must start where no element is
     loaded, at 0 or inside the clearance, else the reaction would jump to 0
     below it); force non-decreasing with deflection at every cage angle;
     force_perp = 0 wherever force = 0 (no element loaded).
@@ -260,6 +264,7 @@ def validate_table(t: LoadTable) -> None:
             pre + f"cage angle {_deg(a[k + 1])} follows {_deg(a[k])}: cage angles must be "
             "strictly increasing"
         )
+    _check_coverage(a, t.elements, pre)
     neg = np.argwhere(f < 0.0)
     if neg.size:
         i, k = neg[0]
@@ -291,6 +296,53 @@ def validate_table(t: LoadTable) -> None:
             pre + f"force_perp = {fp[i, k]:.6g} N at cage angle {_deg(a[i])}, deflection "
             f"{_um(d[k])} where force = 0: with no element loaded both components "
             "must be 0"
+        )
+
+
+def _check_coverage(a: np.ndarray, elements: int, pre: str) -> None:
+    """Refuse cage angles that do not cover one element-pass period 2 pi / Z.
+
+    The periodic spline joins the last angle to the first one period later, so
+    the wrap-around gap ``2 pi / Z - a[-1] + a[0]`` is an interpolation interval
+    like any other. Rules (``docs/tables.md``):
+
+    - evenly spaced angles (every step within ``COVER_RTOL`` of the mean step
+      ``h``) span their own period ``n h``; it must equal ``2 pi / Z`` within
+      ``COVER_RTOL h``. If ``n h`` is ``2 pi / k`` for a whole ``k >= 3``, the
+      message names ``k``: the element count may be the mistake;
+    - unevenly spaced angles: the wrap-around gap must be no wider than
+      ``1 + COVER_RTOL`` times the widest step between tabulated angles.
+    """
+    P = 2.0 * math.pi / elements
+    n = len(a)
+    steps = np.diff(a)
+    wrap = P - a[-1] + a[0]
+    h = (a[-1] - a[0]) / (n - 1)
+    span = f"cage angles {math.degrees(a[0]):.6g}–{_deg(a[-1])}"
+    period = f"the element-pass period 360/Z = {math.degrees(P):.6g} deg (Z = {elements})"
+    if np.max(np.abs(steps - h)) <= COVER_RTOL * h:
+        own = n * h
+        if abs(wrap - h) <= COVER_RTOL * h:
+            return
+        what = f"cover only {_deg(own)} of" if own < P else f"span {_deg(own)}, more than"
+        k = round(2.0 * math.pi / own)
+        implied = (
+            f"; if they do span one period, that period implies Z = {k}: check '# elements'"
+            if k >= 3 and abs(2.0 * math.pi / k - own) <= COVER_RTOL * h
+            else ""
+        )
+        raise InputError(
+            pre + f"the {n} {span}, evenly spaced by {_deg(h)}, {what} {period}: a table must "
+            "cover one whole period with its own spacing (its last angle one step short of "
+            f"{math.degrees(P):.6g} deg){implied}"
+        )
+    widest = float(np.max(steps))
+    if wrap > (1.0 + COVER_RTOL) * widest:
+        raise InputError(
+            pre + f"the {n} {span} do not cover {period}: the gap from the last angle round "
+            f"to the first ({_deg(wrap)}) is wider than every step between tabulated angles "
+            f"(widest {_deg(widest)}); tabulate the whole period [0, "
+            f"{math.degrees(P):.6g}) deg"
         )
 
 
