@@ -206,9 +206,10 @@ def validate_table(t: LoadTable) -> None:
     strictly increasing and >= 0; cage angles strictly increasing in
     [0, 360/Z) deg and covering that period (:func:`_check_coverage`, which
     also checks Z against the period of evenly spaced angles); all values
-    finite; force >= 0; force zero at the first deflection at every cage angle (the table must start where no element is
-    loaded, at 0 or inside the clearance, else the reaction would jump to 0
-    below it); force non-decreasing with deflection at every cage angle;
+    finite; force >= 0; force zero at the first deflection at every cage
+    angle (the table must start where no element is loaded, at 0 or inside
+    the clearance, else the reaction would jump to 0 below it); force
+    non-decreasing with deflection at every cage angle;
     force_perp = 0 wherever force = 0 (no element loaded).
     """
     pre = f"{t.source}: " if t.source else ""
