@@ -1,6 +1,7 @@
 """``rebdyn catalogue``, ``rebdyn bearing`` and ``rebdyn demo`` in a subprocess."""
 
 import math
+import re
 
 import pytest
 
@@ -107,3 +108,52 @@ def test_unknown_option_exit_2():
 def test_debug_shows_traceback():
     res = rebdyn("bearing", "NU999X", "--debug")
     assert res.returncode != 0 and "Traceback" in res.stderr
+
+
+@pytest.mark.parametrize("angle", ["nan", "inf", "-inf", "1e400", "2e6"])
+def test_bearing_cage_angle_not_finite(angle):
+    res = rebdyn("bearing", "NU306ECJ", "--fy", "2 kN", "--cage-angle", angle)
+    assert_one_line_error(res, f"--cage-angle '{angle}' is invalid: the cage angle must be finite")
+
+
+def test_bearing_table_csv_points_to_case_files(tmp_path):
+    p = tmp_path / "nu306_fe.csv"
+    p.write_text("# elements = 11\ncage_angle [deg], deflection [um], force [N]\n")
+    res = rebdyn("bearing", str(p))
+    assert_one_line_error(res, "a load–deflection table goes in a case file")
+    assert "[bearing]" in res.stderr and "not valid TOML" not in res.stderr
+
+
+_CELL = re.compile(r"(-?\d[\d.]*(?:e[-+]\d+)?|inf) (N m/urad|N/um|N m|N|urad|um)(?= |$)")
+
+
+def _table_rows(stdout: str) -> dict[str, list[tuple[float, str]]]:
+    """The five direction rows of the bearing table: name -> [(value, unit)] x 5 columns."""
+    rows = {}
+    for line in stdout.splitlines():
+        name = line.split(" ", 1)[0]
+        if name in ("x", "y", "z", "theta_x", "theta_y"):
+            cells = _CELL.findall(line)
+            # every column is 'number unit' and consecutive columns are apart
+            assert len(cells) == 5, line
+            assert not re.search(r"(um|urad|N)[-\d]", line), line
+            rows[name] = [(float(v), u) for v, u in cells]
+    assert len(rows) == 5, stdout
+    return rows
+
+
+def test_bearing_table_columns_apart_and_round_off_zero():
+    # 7205 B, 1 kN radial: a -9610 urad tilt next to a u0 of 1e-18 rad printed as one token
+    res = rebdyn("bearing", "7205 B", "--fy", "1 kN")
+    assert res.returncode == 0, res.stderr
+    rows = _table_rows(res.stdout)
+    out = rebdyn_json("bearing", "7205 B", "--fy", "1 kN")
+    u = out["displacement"]
+    # ux is rounding in the solver (1e-19 m against 112 um in y) and is printed as 0
+    assert abs(u[0]) < 1e-15 and rows["x"][1] == (0.0, "um")
+    assert rows["theta_x"][1][0] == pytest.approx(u[3] * 1e6, rel=1e-3)
+    # a load along x with the cage symmetric about x: uy and theta_y vanish by symmetry
+    rows = _table_rows(rebdyn("bearing", "NU306ECJ", "--fx", "2 kN", "--mx", "5 N*m",
+                              "--cage-angle", "0").stdout)
+    assert rows["y"][1] == (0.0, "um") and rows["theta_y"][1] == (0.0, "urad")
+    assert rows["x"][1][0] > 30 and rows["theta_x"][1][0] > 1000

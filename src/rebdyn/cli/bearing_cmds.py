@@ -7,8 +7,12 @@ import math
 import numpy as np
 import typer
 
+from ..errors import InputError
 from ..units import to_si
 from .common import angle_deg, load_vector, number_or_string, print_json, resolve_bearing
+
+#: largest |--cage-angle|, deg: far beyond it the position within a turn is lost to rounding
+MAX_CAGE_ANGLE = 1e6
 
 
 def catalogue_cmd(
@@ -78,12 +82,13 @@ def bearing_cmd(
     """
     from ..bearings import build_model, static_analysis
 
+    _refuse_table_spec(spec)
     b = resolve_bearing(spec, clearance)
     W = load_vector(fx, fy, fz, mx, my)
     omega = 0.0 if speed is None else to_si(number_or_string(speed), "angular_velocity", "--speed")
     model = build_model(b, speed=omega)
     load_dir = math.atan2(W[1], W[0]) if (W[0] or W[1]) else math.pi / 2
-    phi = angle_deg(cage_angle, "--cage-angle", math.degrees(load_dir))
+    phi = _cage_angle(cage_angle, math.degrees(load_dir))
     res = static_analysis(model, W, phi)
     if plot:
         _plot(model, W, load_dir, plot)
@@ -100,6 +105,29 @@ def bearing_cmd(
     if quiet:
         return
     _print_table(b, model, res, omega)
+
+
+def _refuse_table_spec(spec: str) -> None:
+    """A load–deflection table is not a bearing file: say where it goes (docs/tables.md)."""
+    if spec.lower().endswith(".csv"):
+        raise InputError(
+            f"bearing '{spec}' is a CSV file: rebdyn bearing takes a catalogue designation or "
+            "a TOML bearing file; a load–deflection table goes in a case file, as "
+            f"table = '{spec}' under [bearing] (rebdyn case show wang-zhu-2019 > case.toml, "
+            "replace its designation line, then rebdyn run case.toml; docs/tables.md)"
+        )
+
+
+def _cage_angle(value: str | None, default_deg: float) -> float:
+    """--cage-angle in rad (a bare number is degrees); a finite angle within
+    ``MAX_CAGE_ANGLE`` or one InputError line."""
+    phi = angle_deg(value, "--cage-angle", default_deg)
+    if not (math.isfinite(phi) and abs(phi) <= math.radians(MAX_CAGE_ANGLE)):
+        raise InputError(
+            f"--cage-angle {value!r} is invalid: the cage angle must be finite, within "
+            f"±{MAX_CAGE_ANGLE:g} deg"
+        )
+    return phi
 
 
 def _plot(model, W, load_dir, path):
@@ -119,26 +147,58 @@ def _plot(model, W, load_dir, path):
     plt.close(fig)
 
 
+#: printed units of the five directions: (name, factor from SI)
+_DISP_UNITS = (("um", 1e6),) * 3 + (("urad", 1e6),) * 2
+_LOAD_UNITS = (("N", 1.0),) * 3 + (("N m", 1.0),) * 2
+_K_UNITS = (("N/um", 1e-6),) * 3 + (("N m/urad", 1e-6),) * 2
+#: a printed value this small relative to the largest of its unit in its column, or this
+#: small in its printed unit, is rounding and printed as 0 (docs/cli.md)
+ZERO_TOL = 1e-9
+
+
+def _column(values, units) -> list[str]:
+    """One table column: each value in its unit to 4 significant digits, as ``'value unit'``,
+    padded to a common width; round-off (``ZERO_TOL``) shown as 0, infinity as ``inf``."""
+    shown = [float(v) * f for v, (_, f) in zip(values, units, strict=True)]
+    largest: dict[str, float] = {}
+    for x, (u, _) in zip(shown, units, strict=True):
+        if math.isfinite(x):
+            largest[u] = max(largest.get(u, 0.0), abs(x))
+    nums = []
+    for x, (u, _) in zip(shown, units, strict=True):
+        if math.isfinite(x) and (abs(x) < ZERO_TOL or abs(x) <= ZERO_TOL * largest[u]):
+            x = 0.0
+        nums.append(f"{x:.4g}")
+    wn = max(len(n) for n in nums)
+    wu = max(len(u) for u, _ in units)
+    return [f"{n:>{wn}} {u:<{wu}}" for n, (u, _) in zip(nums, units, strict=True)]
+
+
+def _print_columns(names, columns) -> None:
+    """Rows of named columns, each column right-aligned under its title, two spaces apart."""
+    wname = max(len(n) for n in names)
+    widths = [max(len(title), *(len(c) for c in cells)) for title, cells in columns]
+    print(f"{'dir':<{wname}}" + "".join(
+        f"  {title:>{w}}" for (title, _), w in zip(columns, widths, strict=True)))
+    for d, name in enumerate(names):
+        print((f"{name:<{wname}}" + "".join(
+            f"  {cells[d]:>{w}}" for (_, cells), w in zip(columns, widths, strict=True))).rstrip())
+
+
 def _print_table(b, model, res, omega):
-    units = ("um", "um", "um", "urad", "urad")
     names = ("x", "y", "z", "theta_x", "theta_y")
     print(f"{b.designation} ({b.type}), Z = {b.elements}, clearance {b.clearance * 1e6:g} um")
     if omega:
         print(f"speed {omega * 60 / (2 * math.pi):.0f} rpm: centrifugal force "
               f"{model.centrifugal_force:.1f} N per element")
     print(f"cage angle {math.degrees(res.cage_angle):.2f} deg")
-    print(f"{'dir':<9}{'load':>12}{'displacement':>16}{'u0':>12}{'mean k':>14}{'alt. k':>14}")
-    for d in range(5):
-        load_unit = "N" if d < 3 else "N m"
-        k_unit = "N/um" if d < 3 else "N m/urad"
-        u0 = res.no_load_deflection[d]
-        print(
-            f"{names[d]:<9}{res.load[d]:>9.4g} {load_unit:<3}"
-            f"{res.displacement[d] * 1e6:>11.4g} {units[d]:<4}"
-            f"{(u0 * 1e6 if np.isfinite(u0) else float('inf')):>8.4g} {units[d]:<4}"
-            f"{res.mean_stiffness[d] / 1e6:>9.4g} {k_unit:<4}"
-            f"{res.alternating_stiffness[d, d] / 1e6:>9.4g} {k_unit}"
-        )
+    _print_columns(names, [
+        ("load", _column(res.load, _LOAD_UNITS)),
+        ("displacement", _column(res.displacement, _DISP_UNITS)),
+        ("u0", _column(res.no_load_deflection, _DISP_UNITS)),
+        ("mean k", _column(res.mean_stiffness, _K_UNITS)),
+        ("alt. k", _column(np.diag(res.alternating_stiffness), _K_UNITS)),
+    ])
     print(f"loaded elements {res.loaded_elements} of {b.elements}; "
           f"Stribeck number {res.stribeck_number:.3f}")
     print("element loads / N: " + " ".join(f"{q:.0f}" for q in res.element_loads))
