@@ -157,3 +157,18 @@ def test_bearing_table_columns_apart_and_round_off_zero():
                               "--cage-angle", "0").stdout)
     assert rows["y"][1] == (0.0, "um") and rows["theta_y"][1] == (0.0, "urad")
     assert rows["x"][1][0] > 30 and rows["theta_x"][1][0] > 1000
+
+
+def test_bearing_plot_along_the_load(tmp_path):
+    png = tmp_path / "axial.png"
+    res = rebdyn("bearing", "7205 B", "--fz", "2 kN", "--plot", str(png), "--quiet")
+    assert res.returncode == 0, res.stderr
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+    svg = tmp_path / "combined.svg"
+    res = rebdyn("bearing", "NU306ECJ", "--fx", "2 kN", "--fy", "2 kN", "--mx", "5 N*m",
+                 "--cage-angle", "10", "--plot", str(svg), "--quiet")
+    assert res.returncode == 0, res.stderr
+    assert svg.read_text().lstrip().startswith("<?xml")
+    res = rebdyn("bearing", "NU306ECJ", "--plot", str(tmp_path / "none.png"))
+    assert_one_line_error(res, "--plot is invalid without a load")
+    assert not (tmp_path / "none.png").exists()

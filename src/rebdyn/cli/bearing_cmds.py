@@ -71,7 +71,9 @@ def bearing_cmd(
         None, help="Shaft speed for centrifugal element loads, e.g. '11000 rpm'."
     ),
     plot: str = typer.Option(
-        None, help="Write the load–deflection curve over the cage cycle (PNG/SVG/PDF)."
+        None,
+        help="Write the load–deflection curve along the applied load, the load scaled from 0 "
+        "to 1.5 times, at the cage angle and a quarter and half element pass on (PNG/SVG/PDF).",
     ),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors (and --json)."),
@@ -85,13 +87,16 @@ def bearing_cmd(
     _refuse_table_spec(spec)
     b = resolve_bearing(spec, clearance)
     W = load_vector(fx, fy, fz, mx, my)
+    if plot and not np.any(W):
+        raise InputError("--plot is invalid without a load: it draws the load–deflection along "
+                         "the applied load (give --fx, --fy, --fz, --mx or --my)")
     omega = 0.0 if speed is None else to_si(number_or_string(speed), "angular_velocity", "--speed")
     model = build_model(b, speed=omega)
     load_dir = math.atan2(W[1], W[0]) if (W[0] or W[1]) else math.pi / 2
     phi = _cage_angle(cage_angle, math.degrees(load_dir))
     res = static_analysis(model, W, phi)
     if plot:
-        _plot(model, W, load_dir, plot)
+        _plot(model, W, phi, plot)
     if json_out:
         out = res.to_dict()
         out.update(
@@ -130,19 +135,15 @@ def _cage_angle(value: str | None, default_deg: float) -> float:
     return phi
 
 
-def _plot(model, W, load_dir, path):
+def _plot(model, W, phi, path):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..plotting.bearing import plot_load_deflection, save_figure
+    from ..plotting.bearing import plot_load_line, save_figure
 
-    direction = 0 if abs(W[0]) > abs(W[1]) else 1
-    max_load = max(abs(W[direction]), 1e3)
-    phi0 = 0.0 if direction == 0 else math.pi / 2
-    fig, ax = plt.subplots(figsize=(5.5, 4.0))
-    plot_load_deflection(model, direction, max_load=max_load, phi0=phi0, ax=ax)
+    fig = plot_load_line(model, W, phi)
     save_figure(fig, path)
     plt.close(fig)
 
