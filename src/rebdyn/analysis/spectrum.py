@@ -17,6 +17,16 @@ Labels
 Each peak gets the simplest combination ``m fb + n fs`` (smallest ``|m| + |n|``,
 ``m >= 0``) within the tolerance ``max(tol_bins * df, tol_rel * f)``; other
 named frequencies (``fc``, BPFI, BSF, ...) may be added through ``named``.
+
+Varying speed
+-------------
+``m fb + n fs`` holds only at one speed. Given the shaft speed of each sample
+(``speed``, a run-up ``speed.end`` / ``speed.ramp_time``),
+:func:`constant_speed_window` keeps the constant-speed part after the ramp
+when it spans at least ``MIN_REVOLUTIONS`` shaft revolutions (bin width at
+most ``fs / MIN_REVOLUTIONS``, so that neighbouring ``m fb ± n fs`` fall in
+different bins); otherwise the whole signal is transformed and no peak is
+labelled. :attr:`Spectrum.note` says which (``docs/cli.md``).
 """
 
 from __future__ import annotations
@@ -27,7 +37,20 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-__all__ = ["Spectrum", "Peak", "amplitude_spectrum", "find_peaks", "label_frequency"]
+__all__ = [
+    "Spectrum",
+    "Peak",
+    "SpeedWindow",
+    "amplitude_spectrum",
+    "constant_speed_window",
+    "find_peaks",
+    "label_frequency",
+]
+
+#: shortest constant-speed part, in shaft revolutions, whose spectrum is labelled
+MIN_REVOLUTIONS = 8.0
+#: speeds this close (relative) count as one constant speed
+SPEED_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -60,6 +83,8 @@ class Spectrum:
     window: str
     resolution: float
     peaks: list[Peak] = field(default_factory=list)
+    #: what part of a varying-speed signal was transformed and whether peaks are labelled
+    note: str | None = None
 
     def peak_near(self, f: float, tol: float | None = None) -> Peak | None:
         """The largest found peak within ``tol`` (default 3 bins) of ``f``."""
@@ -186,18 +211,81 @@ def find_peaks(
     return peaks[:max_peaks]
 
 
+@dataclass(frozen=True)
+class SpeedWindow:
+    """The samples ``[start, stop)`` to transform; ``constant`` when the shaft
+    speed is constant over them (then ``m fb ± n fs`` labels apply), and a
+    ``note`` on what was chosen (None for a constant-speed signal)."""
+
+    start: int
+    stop: int
+    constant: bool
+    note: str | None = None
+
+
+def _rpm(w: float) -> str:
+    return f"{w * 30.0 / math.pi:.0f} rpm"
+
+
+def constant_speed_window(speed, dt: float, t0: float = 0.0,
+                          min_revolutions: float = MIN_REVOLUTIONS) -> SpeedWindow:
+    """The constant-speed part of a signal sampled every ``dt`` from ``t0``.
+
+    ``speed`` is the shaft speed at each sample, rad/s. A signal at one speed
+    (within ``SPEED_RTOL``) is kept whole. Otherwise the last samples at the
+    final speed form the window if they span at least ``min_revolutions``
+    revolutions and 8 samples; else the whole signal is kept with
+    ``constant = False`` (no labels).
+    """
+    w = np.asarray(speed, dtype=float)
+    n = w.size
+    tol = SPEED_RTOL * max(float(np.max(np.abs(w))), 1e-300)
+    if float(np.max(w) - np.min(w)) <= tol:
+        return SpeedWindow(0, n, True)
+    off = np.flatnonzero(np.abs(w - w[-1]) > tol)
+    start = int(off[-1]) + 1
+    revs = (n - start) * dt * abs(w[-1]) / (2.0 * math.pi)
+    lo, hi = float(np.min(w)), float(np.max(w))
+    if n - start >= 8 and revs >= min_revolutions:
+        return SpeedWindow(start, n, True, (
+            f"spectrum of t = {(t0 + start * dt) * 1e3:.4g}–{(t0 + (n - 1) * dt) * 1e3:.4g} ms "
+            f"only: the constant {_rpm(w[-1])} after the speed ramp ({revs:.0f} revolutions; "
+            f"the saved window starts in the ramp, at {_rpm(w[0])})"))
+    return SpeedWindow(0, n, False, (
+        f"the speed varies from {_rpm(lo)} to {_rpm(hi)} over the saved window (its "
+        f"constant-speed end spans {revs:.1f} revolutions, fewer than {min_revolutions:g}): "
+        "no single fs, fb holds, so the peaks are not labelled m·fb ± n·fs"))
+
+
 def spectrum(
     x,
     dt: float,
     fb: float | None = None,
     fs: float | None = None,
     window: str = "hann",
+    speed=None,
+    t0: float = 0.0,
     **peak_kw,
 ) -> Spectrum:
-    """Amplitude spectrum plus labelled peaks in one object."""
+    """Amplitude spectrum plus labelled peaks in one object.
+
+    With ``speed`` (shaft speed per sample, rad/s) a varying-speed signal is
+    cut to its constant-speed end, or left unlabelled
+    (:func:`constant_speed_window`); ``fb`` and ``fs`` must then be those of
+    the final speed. ``t0`` is the time of the first sample, for the note.
+    """
+    note = None
+    if speed is not None:
+        w = np.asarray(speed, dtype=float)
+        if w.shape != np.shape(x):
+            raise ValueError(f"speed has shape {w.shape}: it must match the signal, "
+                             f"{np.shape(x)}")
+        win = constant_speed_window(w, dt, t0)
+        x = np.asarray(x, dtype=float)[win.start:win.stop]
+        note = win.note
+        if not win.constant:
+            fb = fs = None
+            peak_kw["named"] = None  # named frequencies move with the speed too
     f, A = amplitude_spectrum(x, dt, window=window)
     peaks = find_peaks(f, A, fb=fb, fs=fs, window=window, **peak_kw)
-    return Spectrum(f, A, window, float(f[1] - f[0]), peaks)
-
-
-__all__.append("spectrum")
+    return Spectrum(f, A, window, float(f[1] - f[0]), peaks, note)

@@ -153,7 +153,7 @@ def _run_figure(ds, kind: str, dof: str, fmax: float | None):
         x = ds["u"].sel(dof=dof).values
         nyq = 0.5 / dt
         top = min(nyq, fmax if fmax is not None else max(4.0 * fb + 2.0 * fs, 10.0 * fs))
-        sp = spectrum(x, dt, fb=fb, fs=fs, fmax=top)
+        sp = spectrum(x, dt, fb=fb, fs=fs, fmax=top, speed=ds["speed"].values, t0=float(t[0]))
         _, scale, unit = _dof_scale(dof)
         ax = plot_spectrum(sp, scale=scale, unit=unit, fmax=top)
         title += f" (fs = {fs:.1f} Hz, fb = {fb:.1f} Hz)"

@@ -91,7 +91,13 @@ def plot_spectrum(
     ax=None,
     **kw,
 ):
-    """Amplitude spectrum with the largest peaks labelled (m fb ± n fs)."""
+    """Amplitude spectrum with the largest peaks labelled (m fb ± n fs).
+
+    A spectrum of a varying-speed signal carries a ``note`` (the constant-speed
+    part taken, or why the peaks are not labelled,
+    :func:`rebdyn.analysis.spectrum.constant_speed_window`); it is written
+    under the axes.
+    """
     ax = _ax(ax)
     f, A = sp.frequency, sp.amplitude * scale
     if fmax is not None:
@@ -116,6 +122,12 @@ def plot_spectrum(
         )
     ax.set_xlabel("Frequency / Hz")
     ax.set_ylabel(f"Amplitude / {unit}")
+    if sp.note:
+        import textwrap
+
+        ax.annotate("\n".join(textwrap.wrap(sp.note, 100)), (0.0, 0.0),
+                    xycoords="axes fraction", xytext=(0, -30), textcoords="offset points",
+                    va="top", ha="left", fontsize=7, color="0.25")
     ax.set_xlim(0, f[-1])
     ax.set_ylim(0, A.max() * 1.3 if A.size and A.max() > 0 else 1)
     ax.grid(alpha=0.3)
