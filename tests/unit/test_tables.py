@@ -609,7 +609,7 @@ def test_wrong_element_count_refused(z_true, z_claimed, n):
     assert "outside one period" in msg or f"implies Z = {z_true}:" in msg, msg
 
 
-def test_element_count_against_table_period_changes_fb(tmp_path):
+def test_element_count_checked_against_table_period(tmp_path):
     """'# elements = 3' on an 11-element table was accepted (fb 216 Hz instead of 793): refused,
     and the right count loads with fb = Z fc."""
     path = tmp_path / "nu306.csv"

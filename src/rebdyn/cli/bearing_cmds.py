@@ -116,7 +116,7 @@ def _refuse_table_spec(spec: str) -> None:
     """A load–deflection table is not a bearing file: say where it goes (docs/tables.md)."""
     if spec.lower().endswith(".csv"):
         raise InputError(
-            f"bearing '{spec}' is a CSV file: rebdyn bearing takes a catalogue designation or "
+            f"bearing '{spec}' names a CSV file: rebdyn bearing takes a catalogue designation or "
             "a TOML bearing file; a load–deflection table goes in a case file, as "
             f"table = '{spec}' under [bearing] (rebdyn case show wang-zhu-2019 > case.toml, "
             "replace its designation line, then rebdyn run case.toml; docs/tables.md)"
