@@ -3,7 +3,12 @@ point's final state (or the quasi-static solution, Eq. 26).
 
 A sweep branch is :func:`rebdyn.analysis.run_branch` over
 ``partial(sweep_point, SweepContext(...))``; both are picklable, so branches
-run in parallel processes.
+run in parallel processes. ``rebdyn sweep`` (:func:`rebdyn.sweeps.speed_sweep`)
+and a study (:mod:`rebdyn.study.worker`) run every point through
+:func:`sweep_point`: the same saved window (lengthened to
+``revolutions_min`` revolutions, :func:`point_context`) and the same system at
+each speed (:func:`point_system`, which rebuilds the bearing model at that
+speed when its centrifugal element loads are on).
 """
 
 from __future__ import annotations
@@ -17,18 +22,43 @@ from .integrate import RK4, SaveAt
 from .simulation import simulate
 from .system import Speed
 
-__all__ = ["SweepContext", "sweep_point", "point_system", "point_summary", "failed_summary",
-           "WATERFALL_F"]
+__all__ = ["SweepContext", "sweep_point", "point_context", "point_system", "system_at_speed",
+           "point_summary", "failed_summary", "WATERFALL_F"]
 
 
 @dataclasses.dataclass(frozen=True)
 class SweepContext:
-    """What a sweep point needs (picklable for parallel branches)."""
+    """What a sweep point needs (picklable for parallel branches).
+
+    ``duration`` and ``transient`` (s) are those of a point; the saved window
+    ``duration - transient`` is lengthened to ``revolutions_min`` shaft
+    revolutions where it is shorter (:func:`point_context`; 0: never).
+    ``centrifugal``: the bearing's centrifugal element loads are on, so the
+    model is rebuilt at each speed (:func:`point_system`); a system whose
+    bearing model was built at a speed > 0 counts as centrifugal too.
+    """
 
     system: object
     steps_per_rev: int
     duration: float
     transient: float
+    revolutions_min: int = 0
+    centrifugal: bool = False
+    #: systems rebuilt at each speed (centrifugal loads), shared by the copies
+    #: :func:`dataclasses.replace` makes; an entry holds the base system it was
+    #: built from, so a context with another system never reads it
+    systems: dict = dataclasses.field(default_factory=dict, compare=False, repr=False)
+
+
+def point_context(ctx: SweepContext, omega: float) -> SweepContext:
+    """``ctx`` with the saved window lengthened to ``ctx.revolutions_min``
+    shaft revolutions at ``omega`` rad/s (``2 pi n / omega``) where it is
+    shorter; the transient is kept."""
+    window = ctx.duration - ctx.transient
+    need = ctx.revolutions_min * 2.0 * math.pi / omega
+    if need > window:
+        return dataclasses.replace(ctx, duration=ctx.transient + need)
+    return ctx
 
 
 def sweep_point(ctx: SweepContext, omega: float, state):
@@ -37,6 +67,7 @@ def sweep_point(ctx: SweepContext, omega: float, state):
     final state."""
     from .errors import ComputationError
 
+    ctx = point_context(ctx, omega)
     system = point_system(ctx, omega)
     try:
         ds = simulate(system, ctx.duration, RK4(steps_per_rev=ctx.steps_per_rev),
@@ -48,8 +79,40 @@ def sweep_point(ctx: SweepContext, omega: float, state):
 
 
 def point_system(ctx: SweepContext, omega: float):
-    """The context's system at the constant shaft speed ``omega`` (rad/s)."""
-    return dataclasses.replace(ctx.system, speed=Speed(omega))
+    """The context's system at the constant shaft speed ``omega`` (rad/s).
+
+    Without centrifugal loads only the speed changes. With them (a bearing
+    model built at a speed, or ``ctx.centrifugal``) the bearing model is
+    rebuilt at ``omega`` and the system with it (:func:`system_at_speed`),
+    once per speed (kept in ``ctx.systems``): the same system as a case
+    resolved at that speed, so a sweep or study point equals a single run.
+    """
+    base = ctx.system
+    if not (ctx.centrifugal or base.bearing.speed > 0.0):
+        return dataclasses.replace(base, speed=Speed(omega))
+    key = float(omega)
+    hit = ctx.systems.get(key)
+    if hit is not None and hit[0] is base:
+        return hit[1]
+    system = system_at_speed(base, key)
+    ctx.systems[key] = (base, system)
+    return system
+
+
+def system_at_speed(system, omega: float):
+    """``system`` at the constant speed ``omega`` rad/s with its bearing model
+    rebuilt at that speed (centrifugal element loads ``Fc = m_e d_m w_c^2 / 2``,
+    docs/bearing-model.md), and everything that depends on the model (the
+    cycle-averaged stiffness and damping of Eq. 1, the static equilibrium of
+    Eq. 26, the force model's tables) built again by
+    :func:`rebdyn.system.build_system`."""
+    from .system import build_system
+
+    return build_system(
+        system.rotor, system.bearing.with_speed(omega), system.loads, Speed(omega),
+        force=system.force, unbalance=system.unbalance, alpha=system.alpha, beta=system.beta,
+        phi0=system.phi0, cycle_points=system.cycle_points,
+    )
 
 
 def _frequencies(system, omega: float) -> tuple[float, float]:

@@ -9,7 +9,10 @@ the quasi-static solution (Eq. 26). Every point runs with RK4 at the case's
 ``sweep.transient`` is not saved; the saved window is lengthened where needed
 so that it spans at least ``sweep.revolutions_min`` shaft revolutions (a
 Poincaré section and a classification need several revolutions, which
-0.02 s at 8000 rpm does not give).
+0.02 s at 8000 rpm does not give). With ``bearing.centrifugal = true`` the
+bearing model is rebuilt at every speed (once per speed), so each point
+carries the centrifugal element loads of its own speed
+(:func:`rebdyn.continuation.point_system`).
 
 Examples
 --------
@@ -32,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .continuation import WATERFALL_F, SweepContext, sweep_point
+from .continuation import WATERFALL_F, SweepContext, point_context, sweep_point
 from .errors import InputError
 
 __all__ = [
@@ -54,21 +57,22 @@ DIRECTIONS = ("up", "down", "both")
 @dataclasses.dataclass(frozen=True)
 class SweepPoint:
     """``run_point(omega, state)`` of a branch: :func:`sweep_point` with the
-    saved window lengthened to ``revolutions_min`` revolutions at low speed.
-    Picklable, so branches run in parallel processes."""
+    saved window lengthened to ``revolutions_min`` revolutions at low speed
+    (:func:`rebdyn.continuation.point_context`). Picklable, so branches run
+    in parallel processes."""
 
     ctx: SweepContext
     revolutions_min: int = 1
 
+    @property
+    def context(self) -> SweepContext:
+        return dataclasses.replace(self.ctx, revolutions_min=self.revolutions_min)
+
     def point_context(self, omega: float) -> SweepContext:
-        window = self.ctx.duration - self.ctx.transient
-        need = self.revolutions_min * 2.0 * math.pi / omega
-        if need > window:
-            return dataclasses.replace(self.ctx, duration=self.ctx.transient + need)
-        return self.ctx
+        return point_context(self.context, omega)
 
     def __call__(self, omega: float, state):
-        return sweep_point(self.point_context(omega), omega, state)
+        return sweep_point(self.context, omega, state)
 
 
 def sweep_speeds(spec, key: str = "--speeds") -> np.ndarray:
@@ -173,11 +177,8 @@ def speed_sweep(
                                  "direction" if direction is not None else "sweep.direction")
     omegas = sweep_speeds(sw.speeds if speeds is None else speeds,
                           "sweep.speeds" if speeds is None else "speeds")
-    if case.bearing.centrifugal:
-        raise InputError("bearing.centrifugal = true is not supported by speed sweeps: the "
-                         "bearing model is built at one speed (set it to false)")
     ctx = SweepContext(plan.system, case.integrator.steps_per_revolution, sw.si("duration"),
-                       sw.si("transient"))
+                       sw.si("transient"), sw.revolutions_min, bool(case.bearing.centrifugal))
     point = SweepPoint(ctx, sw.revolutions_min)
     dirs = ["up", "down"] if direction == "both" else [direction]
     t0 = time.perf_counter()

@@ -250,9 +250,31 @@ def state_bounds(system: System, factor: float) -> np.ndarray:
     return np.array([c, c, c, c / (0.5 * length), c / (0.5 * length)])
 
 
+def check_centrifugal_speed(system: System) -> None:
+    """Refuse a bearing model with centrifugal element loads (built at one
+    speed, docs/bearing-model.md) run at another speed or under a speed ramp:
+    its loads would be those of the wrong speed."""
+    built = float(system.bearing.speed)
+    if built <= 0.0:
+        return
+    sp = system.speed
+    rpm = 30.0 / math.pi
+    if sp.final != sp.start and sp.ramp_time > 0:
+        raise InputError(
+            f"bearing.centrifugal = true is invalid with a speed ramp ({sp.start * rpm:.6g} to "
+            f"{sp.final * rpm:.6g} rpm): the centrifugal element loads are built at one speed; "
+            "run constant speeds (a sweep rebuilds them at each) or set it to false")
+    if not math.isclose(built, sp.start, rel_tol=1e-9):
+        raise InputError(
+            f"bearing speed = {built * rpm:.6g} rpm is invalid for a shaft at "
+            f"{sp.start * rpm:.6g} rpm: the centrifugal element loads must be built at the "
+            "shaft speed (build_model(..., speed=shaft speed))")
+
+
 def pack(system: System, ndof: int, u0, v0, theta0: float = 0.0, phi0: float | None = None,
          bound_factor: float = 100.0) -> tuple[Packed, np.ndarray]:
     """Flat arrays for the compiled code and the initial state ``x0`` (2 ndof,)."""
+    check_centrifugal_speed(system)
     sf = np.zeros(eq.SF_SIZE)
     sf[eq.SF_M:eq.SF_M + 5] = system.mass_diagonal
     sf[eq.SF_C:eq.SF_C + 5] = system.damping

@@ -35,8 +35,11 @@ beta = 1e-6
 steps_per_revolution = 64
 [sweep]
 speeds = "4000:12000:5"
-duration = "0.02 s"
+duration = "0.03 s"
 transient = "0.01 s"
+# 20 ms hold 1 revolution at 4000 rpm: no window lengthened, so one duration
+# and one batched call a task
+revolutions_min = 1
 [study]
 grid = { "loads.fy" = ["2 kN", "3 kN"], "bearing.clearance" = ["50 um", "60 um"] }
 """

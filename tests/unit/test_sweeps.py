@@ -80,7 +80,7 @@ def test_saved_window_spans_revolutions_min():
     assert slow.duration - slow.transient == pytest.approx(0.15)
     assert slow.transient == 0.006
     fast = SweepPoint(ctx, 2).point_context(50000 * math.pi / 30)  # 2.4 ms < 6 ms
-    assert fast == ctx
+    assert (fast.duration, fast.transient) == (ctx.duration, ctx.transient)
 
 
 def test_speed_specs():
@@ -93,12 +93,9 @@ def test_speed_specs():
             sweep_speeds(bad)
 
 
-def test_bad_direction_and_centrifugal():
+def test_bad_direction():
     with pytest.raises(InputError, match="up, down or both"):
         speed_sweep("wang-zhu-2019", "20000:30000:2", "sideways", overrides=SHORT)
-    with pytest.raises(InputError, match="centrifugal"):
-        speed_sweep("wang-zhu-2019", "20000:30000:2", "up",
-                    overrides=SHORT + ["bearing.centrifugal=true"])
 
 
 def _fake_branch(direction, rpm, pp):

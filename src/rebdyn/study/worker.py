@@ -3,7 +3,10 @@
 The task carries the case mapping (without its ``[study]`` table) and the
 units; the worker applies each unit's overrides, resolves the case (cached per
 process: units of one grid point share the system) and runs the continuation
-branch or the single point with :func:`rebdyn.continuation.sweep_point`; with
+branch or the single point with :func:`rebdyn.continuation.sweep_point`, with
+the settings ``rebdyn sweep`` uses (``[sweep]`` duration, transient and
+``revolutions_min``; the bearing model rebuilt at each speed when its
+centrifugal loads are on); with
 :data:`BATCH_POINTS` the single points of a task run together as one batched
 compiled simulation (:func:`rebdyn.integrate.batch.simulate_batch`),
 summarised alike.
@@ -80,10 +83,14 @@ def _context(task: dict, overrides: tuple[str, ...]):
     base = Path(task["base"]) if task["base"] else None
     plan = resolve(case, base)
     if task["mode"] == "branches" or case.sweep is not None:
-        duration, transient = case.sweep.si("duration"), case.sweep.si("transient")
-    else:
-        duration, transient = case.run.si("duration"), case.run.si("transient")
-    ctx = SweepContext(plan.system, case.integrator.steps_per_revolution, duration, transient)
+        # the settings of `rebdyn sweep`: its point duration, transient and
+        # minimum number of saved revolutions
+        sw = case.sweep
+        duration, transient, rev_min = sw.si("duration"), sw.si("transient"), sw.revolutions_min
+    else:  # the case's own run, as `rebdyn run` saves it
+        duration, transient, rev_min = case.run.si("duration"), case.run.si("transient"), 0
+    ctx = SweepContext(plan.system, case.integrator.steps_per_revolution, duration, transient,
+                       rev_min, bool(case.bearing.centrifugal))
     _CACHE[key] = (ctx, case)
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)
@@ -139,7 +146,7 @@ def _run_points(task: dict, units: list[dict]) -> list[dict]:
     and steps per revolution, :data:`BATCH_MAX` points at most), each
     summarised as ``sweep_point`` does: the same results as :func:`_run_unit`
     on each unit, to the last bit."""
-    from ..continuation import failed_summary, point_summary, point_system
+    from ..continuation import failed_summary, point_context, point_summary, point_system
     from ..errors import ComputationError, RebdynError
     from ..integrate import RK4, SaveAt
     from ..integrate.batch import simulate_batch
@@ -152,6 +159,7 @@ def _run_points(task: dict, units: list[dict]) -> list[dict]:
         try:
             ctx, _ = _context(task, tuple(unit["overrides"]))
             omega = float(unit["speeds"][0])
+            ctx = point_context(ctx, omega)  # the saved window sweep_point runs
             system = point_system(ctx, omega)
         except RebdynError as exc:
             out[i] = failed_result(unit, f"{type(exc).__name__}: {exc}")
