@@ -12,8 +12,10 @@ def demo_cmd(
     out: str = typer.Option("demo-output", help="Folder for the figures, data and report."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors."),
 ) -> None:
-    """Run the built-in Wang & Zhu (2019) case: the bearing analysis of Fig. 3,
-    then the quick reproduction of Figs. 5-11 with its REPORT.md.
+    """Run the built-in Wang & Zhu (2019) case: Fig. 3, then Figs. 5-11 quickly.
+
+    The bearing analysis of Fig. 3, then the quick reproduction of Figs. 5-11
+    with its REPORT.md.
 
     Example: rebdyn demo --out demo-output
     """

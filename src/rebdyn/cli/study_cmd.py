@@ -30,8 +30,9 @@ def study_cmd(
     json_out: bool = typer.Option(False, "--json", help="Print one JSON summary object."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors (and --json)."),
 ) -> None:
-    """Run a parameter study (the case's \\[study] table) on Dask; re-running it on
-    the same --out computes only the units not recorded yet.
+    """Run a parameter study (the case's \\[study] table) on Dask, resumably.
+
+    Re-running it on the same --out computes only the units not recorded yet.
 
     Example: rebdyn study my-study.toml --out my-study --workers 2
     """
