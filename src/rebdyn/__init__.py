@@ -46,3 +46,8 @@ def _configure_numba_cache() -> str:
 
 
 numba_cache_dir = _configure_numba_cache()
+
+# ``ds.rebdyn`` on xarray Datasets (rebdyn.accessor), registered once xarray loads
+from ._accessor_hook import install as _install_accessor  # noqa: E402
+
+_install_accessor()

@@ -1,15 +1,17 @@
-"""``rebdyn plot``: figures of a run result or a sweep store."""
+"""``rebdyn plot``: figures of a run result, a sweep store or a study result
+(drawn by :func:`rebdyn.plotting.results.result_figure`, as
+``ds.rebdyn.plot(kind)`` draws them from Python)."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
-import numpy as np
 import typer
 
 from ..errors import InputError
 
+# the same tuples as rebdyn.plotting.results (not imported here: it pulls in SciPy)
 RUN_KINDS = ("time", "orbit", "phase", "spectrum", "poincare")
 SWEEP_KINDS = ("sweep", "waterfall", "bifurcation")
 KINDS = RUN_KINDS + SWEEP_KINDS
@@ -17,12 +19,13 @@ KINDS = RUN_KINDS + SWEEP_KINDS
 
 def plot_cmd(
     result: str = typer.Argument(
-        ..., help="A run result (rebdyn run --out) or a sweep store (rebdyn sweep --out)."
+        ..., help="A run result (rebdyn run --out), a sweep store (rebdyn sweep --out) or a "
+        "study result (STORE/study.nc)."
     ),
     kind: str = typer.Option(
         ..., "--kind", "-k",
         help="Run result: time, orbit, phase, spectrum, poincare. Sweep store: sweep, "
-        "waterfall, bifurcation.",
+        "waterfall, bifurcation. Study result: sweep.",
     ),
     dof: str = typer.Option("uy", help="Degree of freedom: ux, uy (uz, theta_x, theta_y)."),
     out: str = typer.Option(
@@ -31,7 +34,7 @@ def plot_cmd(
     fmax: float = typer.Option(None, help="Highest frequency shown (spectrum, waterfall), Hz."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors."),
 ) -> None:
-    """Plot a run result or a sweep store, axes in engineering units.
+    """Plot a run, a sweep or a study result, axes in engineering units.
 
     Example: rebdyn plot run.nc --kind spectrum --fmax 3000 --out spectrum.png
     """
@@ -50,21 +53,16 @@ def plot_cmd(
     if fmax is not None and not (math.isfinite(fmax) and fmax > 0):
         raise InputError(f"--fmax {fmax!r} is invalid: it must be a frequency > 0 Hz")
     ds = _load(result)
-    from ..sweeps import is_sweep
+    from ..plotting.results import result_figure, result_type
 
-    if is_sweep(ds):
-        if kind not in SWEEP_KINDS:
-            raise InputError(f"--kind {kind} is invalid for '{result}': it holds a speed sweep, "
-                             f"which plots as {', '.join(SWEEP_KINDS)}")
-        fig = _sweep_figure(ds, kind, dof, fmax)
-    elif "u" in ds.data_vars and "time" in ds.dims:
-        if kind not in RUN_KINDS:
-            raise InputError(f"--kind {kind} is invalid for '{result}': it holds a run (time "
-                             f"history), which plots as {', '.join(RUN_KINDS)}")
-        fig = _run_figure(ds, kind, dof, fmax)
-    else:
-        raise InputError(f"result '{result}' holds neither a run nor a speed sweep of rebdyn "
-                         f"(variables: {', '.join(map(str, ds.data_vars)) or 'none'})")
+    try:
+        result_type(ds)
+    except InputError:
+        raise InputError(f"result '{result}' holds neither a run, a speed sweep nor a study of "
+                         f"rebdyn (variables: {', '.join(map(str, ds.data_vars)) or 'none'})"
+                         ) from None
+    _plt()
+    fig = result_figure(ds, kind, dof, fmax, source=result, cli=True)
     import matplotlib.pyplot as plt
 
     from ..plotting.bearing import save_figure
@@ -100,160 +98,6 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def _title(ds) -> str:
-    name = ds.attrs.get("case_name") or _case_name(ds)
-    model = ds.attrs.get("force_model", "")
-    return ", ".join(str(x) for x in (name, model) if x)
-
-
-def _case_name(ds) -> str:
-    import tomllib
-
-    try:
-        return tomllib.loads(ds.attrs.get("case_toml", ""))["case"]["name"]
-    except (KeyError, tomllib.TOMLDecodeError):
-        return ""
-
-
-def _check_dof(ds, dof: str) -> None:
-    dofs = [str(d) for d in ds["dof"].values]
-    if dof not in dofs:
-        raise InputError(f"--dof {dof!r} is invalid: it must be one of {', '.join(dofs)}")
-    if ds.attrs.get("dofs") == "planar" and dof not in ("ux", "uy"):
-        raise InputError(f"--dof {dof} is invalid for this result: it is a planar run (ux, uy "
-                         "only)")
-
-
-def _run_figure(ds, kind: str, dof: str, fmax: float | None):
-    from ..analysis.summary import characteristic_frequencies
-    from ..plotting.dynamics import plot_orbit, plot_phase, plot_poincare, plot_spectrum, plot_time
-
-    _plt()
-    _check_dof(ds, dof)
-    f = characteristic_frequencies(ds)
-    fs, fb = f["fs"], f["fb"]
-    rpm = fs * 60.0
-    title = f"{_title(ds)}, {rpm:.0f} rpm"
-    if kind == "time":
-        ax = plot_time(ds, dof)
-    elif kind == "orbit":
-        ax = plot_orbit(ds)
-    elif kind == "phase":
-        ax = plot_phase(ds, dof)
-    elif kind == "spectrum":
-        from ..analysis.spectrum import spectrum
-
-        t = ds.time.values
-        if t.size < 8:
-            raise InputError("the result holds fewer than 8 saved points: too short for a "
-                             "spectrum (run longer or with a shorter transient)")
-        dt = float(np.median(np.diff(t)))
-        x = ds["u"].sel(dof=dof).values
-        nyq = 0.5 / dt
-        top = min(nyq, fmax if fmax is not None else max(4.0 * fb + 2.0 * fs, 10.0 * fs))
-        sp = spectrum(x, dt, fb=fb, fs=fs, fmax=top)
-        _, scale, unit = _dof_scale(dof)
-        ax = plot_spectrum(sp, scale=scale, unit=unit, fmax=top)
-        title += f" (fs = {fs:.1f} Hz, fb = {fb:.1f} Hz)"
-    else:  # poincare
-        from ..analysis.poincare import poincare_section
-
-        t = ds.time.values
-        _, us, _ = poincare_section(t, ds["u"].values, ds["v"].values, 1.0 / fs, t0=t[0])
-        if len(us) < 1:
-            raise InputError("the result spans less than one shaft revolution: too short for a "
-                             "Poincaré section")
-        ax = plot_orbit(ds, color="0.8")
-        plot_poincare(us[:, :2], ax=ax, color="C3")
-        ax.plot([], [], ".", color="C3", label=f"once per revolution ({len(us)} points)")
-        ax.legend(fontsize=7)
-    ax.set_title(title, fontsize=9)
-    fig = ax.figure
-    fig.tight_layout()
-    return fig
-
-
-def _dof_scale(dof: str):
-    from ..plotting.dynamics import DOF_LABELS
-
-    return DOF_LABELS[dof]
-
-
-def _sweep_figure(ds, kind: str, dof: str, fmax: float | None):
-    from ..plotting.dynamics import plot_bifurcation, plot_sweep, plot_waterfall
-    from ..sweeps import sweep_jumps
-
-    plt = _plt()
-    extra = [d for d in ds["pp_uy"].dims if d not in ("direction", "speed")]
-    note = ""
-    if extra:  # e.g. reproduce's fig07.nc (model, load, direction, speed): the first of each
-        sel = {d: 0 for d in extra}
-        note = " (" + ", ".join(f"{d} = {ds[d].values[0]}" for d in extra if d in ds.coords) + ")"
-        ds = ds.isel(sel)
-    if "speed_rpm" not in ds.coords:
-        ds = ds.assign_coords(speed_rpm=("speed", ds["speed"].values * 30.0 / math.pi))
-    rpm = ds["speed_rpm"].values
-    dirs = [str(d) for d in ds["direction"].values]
-    allowed = ("ux", "uy") if kind == "sweep" else ("uy",)
-    if dof not in allowed:
-        raise InputError(f"--dof {dof} is invalid for --kind {kind}: a sweep store holds "
-                         f"{' and '.join(allowed)} for it")
-    title = (_title(ds) + note).strip()
-    if kind == "sweep":
-        var = "pp_uy" if dof == "uy" else "pp_ux"
-        fig, ax = plt.subplots(figsize=(6.5, 4.0))
-        jumps = sweep_jumps(ds, var)
-        for k, d in enumerate(dirs):
-            y = ds[var].sel(direction=d).values
-            plot_sweep(rpm, y, ax=ax, xlabel="Shaft speed / rpm",
-                       ylabel=f"peak-to-peak $u_{dof[-1]}$ / µm", marker=".", ms=3,
-                       ls="-" if d == "up" else "--", color=f"C{k}",
-                       jumps=[j for j in jumps if j.direction == d], label=f"sweep {d}")
-            bad = ds["failed"].sel(direction=d).values.astype(bool)
-            if bad.any():
-                ax.plot(rpm[bad], np.zeros(bad.sum()), "x", color=f"C{k}",
-                        label=f"{d}: failed points")
-        ax.legend(fontsize=8)
-        if "fb" in ds and np.all(np.isfinite(ds["fb"].values)) and rpm[0] > 0:
-            ratio = float(ds["fb"].values[0] / rpm[0])
-            top = ax.secondary_xaxis("top", functions=(lambda r: r * ratio, lambda f: f / ratio))
-            top.set_xlabel("Roller-pass frequency $f_b$ / Hz")
-        ax.set_title(title, fontsize=9)
-    elif kind == "waterfall":
-        if "spectrum_uy" not in ds or "frequency" not in ds.coords:
-            raise InputError("this sweep store holds no spectra (spectrum_uy): run rebdyn sweep "
-                             "again")
-        fig, axes = plt.subplots(1, len(dirs), figsize=(6.5 * len(dirs), 4.2), squeeze=False)
-        ratio = float(ds["fb"].values[0] / ds["fs"].values[0]) if "fs" in ds else None
-        orders = {"fs": 1.0, "2fs": 2.0}
-        if ratio:
-            orders["fb"] = ratio
-        f = ds["frequency"].values
-        for ax, d in zip(axes[0], dirs, strict=True):
-            A = np.nan_to_num(ds["spectrum_uy"].sel(direction=d).values, nan=0.0)
-            top = fmax if fmax is not None else None
-            plot_waterfall(rpm, f, A, fmax=top, ax=ax, orders=orders)
-            ax.set_title(f"{title}, sweep {d}: amplitude of $u_y$", fontsize=9)
-            if top is not None:
-                ax.set_ylim(0, min(top, f[-1]))
-    else:  # bifurcation
-        if "poincare_uy" not in ds:
-            raise InputError("this sweep store holds no once-per-revolution values "
-                             "(poincare_uy): run rebdyn sweep again")
-        fig, axes = plt.subplots(1, len(dirs), figsize=(6.0 * len(dirs), 4.0), squeeze=False,
-                                 sharey=True)
-        for ax, d in zip(axes[0], dirs, strict=True):
-            P = ds["poincare_uy"].sel(direction=d).values
-            sections = [row[np.isfinite(row)] for row in P]
-            plot_bifurcation(rpm, sections, ax=ax)
-            for line in ax.lines:
-                line.set_marker(".")
-                line.set_markersize(2)
-            ax.set_title(f"{title}, sweep {d}: $u_y$ once per revolution", fontsize=9)
-    fig.tight_layout()
-    return fig
 
 
 def register(app: typer.Typer) -> None:

@@ -12,6 +12,7 @@ from .dynamics import (
     plot_time,
     plot_waterfall,
 )
+from .results import result_figure, result_type, run_spectrum
 
 __all__ = [
     "plot_load_deflection",
@@ -24,4 +25,7 @@ __all__ = [
     "plot_sweep",
     "plot_time",
     "plot_waterfall",
+    "result_figure",
+    "result_type",
+    "run_spectrum",
 ]

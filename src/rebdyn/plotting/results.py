@@ -1,0 +1,313 @@
+"""Figures of rebdyn results, by kind: a run (``rebdyn run``, a time
+history), a speed-sweep store (``rebdyn sweep``) or a study result
+(``rebdyn study``'s ``study.nc``).
+
+:func:`result_figure` is what ``rebdyn plot`` draws and what
+``ds.rebdyn.plot(kind)`` returns (:mod:`rebdyn.accessor`); the axes are in
+engineering units (µm, Hz, rpm). Matplotlib is imported when a figure is
+drawn, with whatever backend is active (the CLI selects Agg).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["RUN_KINDS", "SWEEP_KINDS", "STUDY_KINDS", "KINDS", "result_type", "result_figure",
+           "run_spectrum"]
+
+RUN_KINDS = ("time", "orbit", "phase", "spectrum", "poincare")
+SWEEP_KINDS = ("sweep", "waterfall", "bifurcation")
+STUDY_KINDS = ("sweep",)
+KINDS = RUN_KINDS + SWEEP_KINDS
+_HOLDS = {"run": "a run (time history)", "sweep": "a speed sweep",
+          "study": "a study result (rebdyn study)"}
+_PLOTS = {"run": RUN_KINDS, "sweep": SWEEP_KINDS, "study": STUDY_KINDS}
+
+
+def result_type(ds) -> str:
+    """``"run"``, ``"sweep"`` or ``"study"``: what a rebdyn dataset holds
+    (InputError for anything else)."""
+    if "study_hash" in ds.attrs and "point" in ds.dims and "pp_uy" in ds.data_vars:
+        return "study"
+    if "pp_uy" in ds.data_vars and "speed" in ds.dims and "direction" in ds.dims:
+        return "sweep"
+    if "u" in ds.data_vars and "time" in ds.dims:
+        return "run"
+    raise InputError("the dataset holds neither a run, a speed sweep nor a study of rebdyn "
+                     f"(variables: {', '.join(map(str, ds.data_vars)) or 'none'})")
+
+
+def _opt(name: str, cli: bool) -> str:
+    return f"--{name}" if cli else name
+
+
+def result_figure(ds, kind: str, dof: str = "uy", fmax: float | None = None, *,
+                  source: str | None = None, cli: bool = False):
+    """The figure ``kind`` of a result (see :data:`RUN_KINDS`,
+    :data:`SWEEP_KINDS`, :data:`STUDY_KINDS`), as ``rebdyn plot`` draws it.
+
+    ``dof``: the degree of freedom (runs: ux, uy, and uz, theta_x, theta_y
+    of 5-dof runs; sweeps and studies: uy, or ux for ``sweep``); ``fmax``:
+    the highest frequency shown (Hz). A kind that does not apply to the
+    result is refused with one line naming the kinds that do.
+    """
+    what = result_type(ds)
+    if kind not in _PLOTS[what]:
+        where = f" for '{source}'" if source else ""
+        raise InputError(f"{_opt('kind', cli)} {kind} is invalid{where}: it holds {_HOLDS[what]}, "
+                         f"which plots as {', '.join(_PLOTS[what])}")
+    if fmax is not None and not (isinstance(fmax, int | float) and math.isfinite(fmax)
+                                 and fmax > 0):
+        raise InputError(f"{_opt('fmax', cli)} {fmax!r} is invalid: it must be a frequency > 0 Hz")
+    if what == "run":
+        return _run_figure(ds, kind, dof, fmax, cli)
+    if what == "sweep":
+        return _sweep_figure(ds, kind, dof, fmax, cli)
+    return _study_figure(ds, dof, cli)
+
+
+def _title(ds) -> str:
+    name = ds.attrs.get("case_name") or _case_name(ds)
+    model = ds.attrs.get("force_model", "")
+    return ", ".join(str(x) for x in (name, model) if x)
+
+
+def _case_name(ds) -> str:
+    import tomllib
+
+    try:
+        return tomllib.loads(ds.attrs.get("case_toml", ""))["case"]["name"]
+    except (KeyError, tomllib.TOMLDecodeError):
+        return ""
+
+
+def _check_dof(ds, dof: str, cli: bool) -> None:
+    dofs = [str(d) for d in ds["dof"].values]
+    if dof not in dofs:
+        raise InputError(f"{_opt('dof', cli)} {dof!r} is invalid: it must be one of "
+                         f"{', '.join(dofs)}")
+    if ds.attrs.get("dofs") == "planar" and dof not in ("ux", "uy"):
+        raise InputError(f"{_opt('dof', cli)} {dof} is invalid for this result: it is a planar "
+                         "run (ux, uy only)")
+
+
+def run_spectrum(ds, dof: str = "uy", fmax: float | None = None, *, cli: bool = False):
+    """The amplitude spectrum of one degree of freedom of a run, with its
+    peaks labelled ``m fb ± n fs`` (:func:`rebdyn.analysis.spectrum`, Hann
+    window; fs, fb at the last saved speed), peaks sought up to ``fmax``
+    (default the larger of ``4 fb + 2 fs`` and ``10 fs``, at most the Nyquist
+    frequency): what ``rebdyn plot --kind spectrum`` draws."""
+    from ..analysis.spectrum import spectrum
+
+    x, dt, fs, fb, top = _spectrum_input(ds, dof, fmax, cli)
+    return spectrum(x, dt, fb=fb, fs=fs, fmax=top)
+
+
+def _spectrum_input(ds, dof, fmax, cli):
+    from ..analysis.summary import characteristic_frequencies
+
+    if result_type(ds) != "run":
+        raise InputError("a spectrum needs a run (time history): the dataset holds "
+                         f"{_HOLDS[result_type(ds)]}")
+    _check_dof(ds, dof, cli)
+    t = ds.time.values
+    if t.size < 8:
+        raise InputError("the result holds fewer than 8 saved points: too short for a "
+                         "spectrum (run longer or with a shorter transient)")
+    f = characteristic_frequencies(ds)
+    fs, fb = f["fs"], f["fb"]
+    dt = float(np.median(np.diff(t)))
+    nyq = 0.5 / dt
+    top = min(nyq, fmax if fmax is not None else max(4.0 * fb + 2.0 * fs, 10.0 * fs))
+    return ds["u"].sel(dof=dof).values, dt, fs, fb, top
+
+
+def _run_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
+    from ..analysis.summary import characteristic_frequencies
+    from .dynamics import (
+        DOF_LABELS,
+        plot_orbit,
+        plot_phase,
+        plot_poincare,
+        plot_spectrum,
+        plot_time,
+    )
+
+    _check_dof(ds, dof, cli)
+    f = characteristic_frequencies(ds)
+    fs, fb = f["fs"], f["fb"]
+    rpm = fs * 60.0
+    title = f"{_title(ds)}, {rpm:.0f} rpm"
+    if kind == "time":
+        ax = plot_time(ds, dof)
+    elif kind == "orbit":
+        ax = plot_orbit(ds)
+    elif kind == "phase":
+        ax = plot_phase(ds, dof)
+    elif kind == "spectrum":
+        sp = run_spectrum(ds, dof, fmax, cli=cli)
+        top = _spectrum_input(ds, dof, fmax, cli)[-1]
+        _, scale, unit = DOF_LABELS[dof]
+        ax = plot_spectrum(sp, scale=scale, unit=unit, fmax=top)
+        title += f" (fs = {fs:.1f} Hz, fb = {fb:.1f} Hz)"
+    else:  # poincare
+        from ..analysis.poincare import poincare_section
+
+        t = ds.time.values
+        _, us, _ = poincare_section(t, ds["u"].values, ds["v"].values, 1.0 / fs, t0=t[0])
+        if len(us) < 1:
+            raise InputError("the result spans less than one shaft revolution: too short for a "
+                             "Poincaré section")
+        ax = plot_orbit(ds, color="0.8")
+        plot_poincare(us[:, :2], ax=ax, color="C3")
+        ax.plot([], [], ".", color="C3", label=f"once per revolution ({len(us)} points)")
+        ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=9)
+    fig = ax.figure
+    fig.tight_layout()
+    return fig
+
+
+def _sweep_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
+    import matplotlib.pyplot as plt
+
+    from ..sweeps import sweep_jumps
+    from .dynamics import plot_bifurcation, plot_sweep, plot_waterfall
+
+    extra = [d for d in ds["pp_uy"].dims if d not in ("direction", "speed")]
+    note = ""
+    if extra:  # e.g. reproduce's fig07.nc (model, load, direction, speed): the first of each
+        sel = {d: 0 for d in extra}
+        note = " (" + ", ".join(f"{d} = {ds[d].values[0]}" for d in extra if d in ds.coords) + ")"
+        ds = ds.isel(sel)
+    if "speed_rpm" not in ds.coords:
+        ds = ds.assign_coords(speed_rpm=("speed", ds["speed"].values * 30.0 / math.pi))
+    rpm = ds["speed_rpm"].values
+    dirs = [str(d) for d in ds["direction"].values]
+    allowed = ("ux", "uy") if kind == "sweep" else ("uy",)
+    if dof not in allowed:
+        raise InputError(f"{_opt('dof', cli)} {dof} is invalid for {_opt('kind', cli)} {kind}: "
+                         f"a sweep store holds {' and '.join(allowed)} for it")
+    title = (_title(ds) + note).strip()
+    if kind == "sweep":
+        var = "pp_uy" if dof == "uy" else "pp_ux"
+        fig, ax = plt.subplots(figsize=(6.5, 4.0))
+        jumps = sweep_jumps(ds, var)
+        for k, d in enumerate(dirs):
+            y = ds[var].sel(direction=d).values
+            plot_sweep(rpm, y, ax=ax, xlabel="Shaft speed / rpm",
+                       ylabel=f"peak-to-peak $u_{dof[-1]}$ / µm", marker=".", ms=3,
+                       ls="-" if d == "up" else "--", color=f"C{k}",
+                       jumps=[j for j in jumps if j.direction == d], label=f"sweep {d}")
+            bad = ds["failed"].sel(direction=d).values.astype(bool)
+            if bad.any():
+                ax.plot(rpm[bad], np.zeros(bad.sum()), "x", color=f"C{k}",
+                        label=f"{d}: failed points")
+        ax.legend(fontsize=8)
+        if "fb" in ds and np.all(np.isfinite(ds["fb"].values)) and rpm[0] > 0:
+            ratio = float(ds["fb"].values[0] / rpm[0])
+            top = ax.secondary_xaxis("top", functions=(lambda r: r * ratio, lambda f: f / ratio))
+            top.set_xlabel("Roller-pass frequency $f_b$ / Hz")
+        ax.set_title(title, fontsize=9)
+    elif kind == "waterfall":
+        if "spectrum_uy" not in ds or "frequency" not in ds.coords:
+            raise InputError("this sweep store holds no spectra (spectrum_uy): run rebdyn sweep "
+                             "again")
+        fig, axes = plt.subplots(1, len(dirs), figsize=(6.5 * len(dirs), 4.2), squeeze=False)
+        ratio = float(ds["fb"].values[0] / ds["fs"].values[0]) if "fs" in ds else None
+        orders = {"fs": 1.0, "2fs": 2.0}
+        if ratio:
+            orders["fb"] = ratio
+        f = ds["frequency"].values
+        for ax, d in zip(axes[0], dirs, strict=True):
+            A = np.nan_to_num(ds["spectrum_uy"].sel(direction=d).values, nan=0.0)
+            plot_waterfall(rpm, f, A, fmax=fmax, ax=ax, orders=orders)
+            ax.set_title(f"{title}, sweep {d}: amplitude of $u_y$", fontsize=9)
+            if fmax is not None:
+                ax.set_ylim(0, min(fmax, f[-1]))
+    else:  # bifurcation
+        if "poincare_uy" not in ds:
+            raise InputError("this sweep store holds no once-per-revolution values "
+                             "(poincare_uy): run rebdyn sweep again")
+        fig, axes = plt.subplots(1, len(dirs), figsize=(6.0 * len(dirs), 4.0), squeeze=False,
+                                 sharey=True)
+        for ax, d in zip(axes[0], dirs, strict=True):
+            P = ds["poincare_uy"].sel(direction=d).values
+            sections = [row[np.isfinite(row)] for row in P]
+            plot_bifurcation(rpm, sections, ax=ax)
+            for line in ax.lines:
+                line.set_marker(".")
+                line.set_markersize(2)
+            ax.set_title(f"{title}, sweep {d}: $u_y$ once per revolution", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+#: most study points drawn with a legend entry each
+_LEGEND_MAX = 12
+
+
+def _point_label(ds, keys: list[str], i: int) -> str:
+    parts = []
+    for k in keys:
+        if k in ds.coords:
+            v = ds[k].values[i]
+            parts.append(f"{k} = {v:.4g}" if isinstance(v, float | np.floating) else f"{k} = {v}")
+    return ", ".join(parts) or f"point {i}"
+
+
+def _study_figure(ds, dof: str, cli: bool):
+    """Peak-to-peak ux or uy against shaft speed, one line per study point
+    (and per direction for continuation branches), failed points as x at 0."""
+    import matplotlib.pyplot as plt
+
+    if dof not in ("ux", "uy"):
+        raise InputError(f"{_opt('dof', cli)} {dof} is invalid for {_opt('kind', cli)} sweep: "
+                         "a study result holds ux and uy for it")
+    var = "pp_uy" if dof == "uy" else "pp_ux"
+    try:
+        keys = list(json.loads(ds.attrs.get("study_keys", "[]")))
+    except ValueError:
+        keys = []
+    n = ds.sizes["point"]
+    dirs = [str(d) for d in ds["direction"].values] if "direction" in ds.dims else [""]
+    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    ylabel = f"peak-to-peak $u_{dof[-1]}$ / µm"
+    speed = ds["speed"].values
+    if speed.size == 1 and not np.isfinite(speed[0]):
+        # the study varies speed.shaft: one point each, at its own speed
+        rpm = ds["omega"].values[:, 0] * 30.0 / math.pi
+        y = ds[var].values[:, 0]
+        order = np.argsort(rpm)
+        ax.plot(rpm[order], y[order] * 1e6, ".-", ms=4, lw=1.0, label="study points")
+        _mark_failed(ax, rpm, ds["kind"].values[:, 0], "C0")
+    else:
+        rpm = speed * 30.0 / math.pi
+        for i in range(n):
+            for d in dirs:
+                b = (ds.sel(direction=d) if d else ds).isel(point=i)
+                label = _point_label(ds, keys, i) + (f", {d}" if d else "")
+                ax.plot(rpm, b[var].values * 1e6, marker=".", ms=3, lw=1.0, color=f"C{i % 10}",
+                        ls="--" if d == "down" else "-",
+                        label=label if n * len(dirs) <= _LEGEND_MAX else None)
+                _mark_failed(ax, rpm, b["kind"].values, f"C{i % 10}")
+    ax.set_xlabel("Shaft speed / rpm")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+    shown = "" if n * len(dirs) <= _LEGEND_MAX else f" ({n} points, no legend)"
+    ax.set_title(f"{_title(ds)}: study{shown}".strip(": "), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _mark_failed(ax, rpm, kinds, color) -> None:
+    bad = np.array([str(k) == "failed" for k in kinds])
+    if bad.any():
+        ax.plot(rpm[bad], np.zeros(bad.sum()), "x", color=color)
