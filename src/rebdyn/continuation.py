@@ -23,6 +23,7 @@ from .simulation import simulate
 from .system import Speed
 
 __all__ = ["SweepContext", "sweep_point", "point_context", "point_system", "system_at_speed",
+           "constant_speed",
            "point_summary", "failed_summary", "WATERFALL_F"]
 
 
@@ -78,6 +79,16 @@ def sweep_point(ctx: SweepContext, omega: float, state):
     return point_summary(system, omega, ds), ds.isel(time=[-1])
 
 
+def constant_speed(case):
+    """``case`` without its speed ramp (``speed.end``, ``speed.ramp_time``):
+    sweeps and studies run every point at constant speed, so a ramp does not
+    apply there (and centrifugal loads, refused under a ramp, are fine)."""
+    if case.speed.end is None and not case.speed.ramp_time:
+        return case
+    speed = case.speed.model_copy(update={"end": None, "ramp_time": 0.0})
+    return case.model_copy(update={"speed": speed})
+
+
 def point_system(ctx: SweepContext, omega: float):
     """The context's system at the constant shaft speed ``omega`` (rad/s).
 
@@ -88,7 +99,8 @@ def point_system(ctx: SweepContext, omega: float):
     resolved at that speed, so a sweep or study point equals a single run.
     """
     base = ctx.system
-    if not (ctx.centrifugal or base.bearing.speed > 0.0):
+    if not (ctx.centrifugal or base.bearing.speed > 0.0) or base.bearing.speed == omega:
+        # no centrifugal loads, or the model is built at this very speed already
         return dataclasses.replace(base, speed=Speed(omega))
     key = float(omega)
     hit = ctx.systems.get(key)

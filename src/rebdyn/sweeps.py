@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .continuation import WATERFALL_F, SweepContext, point_context, sweep_point
+from .continuation import WATERFALL_F, SweepContext, constant_speed, point_context, sweep_point
 from .errors import InputError
 
 __all__ = [
@@ -116,13 +116,13 @@ def _plan_of(case_or_plan, overrides):
 
     if isinstance(case_or_plan, str | Path):
         case, base = read_case(str(case_or_plan), overrides)
-        return resolve(case, base), case, base
+        return resolve(constant_speed(case), base), case, base
     if overrides:
         raise InputError("overrides need a case name or file: apply them to the Case yourself")
     if isinstance(case_or_plan, RunPlan):
         return case_or_plan, case_or_plan.case, None
     if isinstance(case_or_plan, Case):
-        return resolve(case_or_plan, None), case_or_plan, None
+        return resolve(constant_speed(case_or_plan), None), case_or_plan, None
     raise InputError(f"case = {type(case_or_plan).__name__} is invalid: give a case name, a case "
                      "file, a Case or a RunPlan")
 

@@ -250,6 +250,16 @@ def state_bounds(system: System, factor: float) -> np.ndarray:
     return np.array([c, c, c, c / (0.5 * length), c / (0.5 * length)])
 
 
+def check_centrifugal_ramp(speed: Speed) -> None:
+    """Refuse centrifugal element loads (built at one speed) under a speed ramp."""
+    if speed.final != speed.start and speed.ramp_time > 0:
+        rpm = 30.0 / math.pi
+        raise InputError(
+            f"bearing.centrifugal = true is invalid with a speed ramp ({speed.start * rpm:.6g} "
+            f"to {speed.final * rpm:.6g} rpm): the centrifugal element loads are built at one "
+            "speed; run constant speeds (a sweep rebuilds them at each) or set it to false")
+
+
 def check_centrifugal_speed(system: System) -> None:
     """Refuse a bearing model with centrifugal element loads (built at one
     speed, docs/bearing-model.md) run at another speed or under a speed ramp:
@@ -259,11 +269,7 @@ def check_centrifugal_speed(system: System) -> None:
         return
     sp = system.speed
     rpm = 30.0 / math.pi
-    if sp.final != sp.start and sp.ramp_time > 0:
-        raise InputError(
-            f"bearing.centrifugal = true is invalid with a speed ramp ({sp.start * rpm:.6g} to "
-            f"{sp.final * rpm:.6g} rpm): the centrifugal element loads are built at one speed; "
-            "run constant speeds (a sweep rebuilds them at each) or set it to false")
+    check_centrifugal_ramp(sp)
     if not math.isclose(built, sp.start, rel_tol=1e-9):
         raise InputError(
             f"bearing speed = {built * rpm:.6g} rpm is invalid for a shaft at "

@@ -163,3 +163,18 @@ def test_centrifugal_loads_refused_under_a_ramp_or_at_another_speed():
     other = replace(paper_case(centrifugal=True), speed=Speed.rpm(15000))
     with pytest.raises(InputError, match="built at the shaft speed"):
         simulate(other, 0.001, RK4(steps_per_rev=64))
+
+
+def test_centrifugal_ramp_refused_when_the_case_is_resolved_but_not_in_a_sweep(tmp_path):
+    """A run of the case refuses the ramp in one line, before building (and
+    compiling) anything; a sweep runs constant speeds, where the ramp does not
+    apply, and gives the same points as without it."""
+    case = write(tmp_path, centrifugal=True)
+    ramp = ["speed.end='20000 rpm'", "speed.ramp_time='0.02 s'"]
+    c, base = read_case(case, ramp)
+    with pytest.raises(InputError, match=r"invalid with a speed ramp \(11000 to 20000 rpm\)"):
+        resolve(c, base)
+    with_ramp = speed_sweep(c)
+    without = speed_sweep(read_case(case)[0])
+    for key in KEYS:
+        assert with_ramp[key].values.tobytes() == without[key].values.tobytes(), key

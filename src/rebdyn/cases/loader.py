@@ -163,6 +163,10 @@ def resolve(case: Case, base: Path | None = None) -> RunPlan:
 
     sp = case.speed
     speed = Speed(sp.si("shaft"), sp.si("end"), sp.si("ramp_time") or 0.0)
+    if case.bearing.centrifugal:  # refused before anything compiles
+        from ..system import check_centrifugal_ramp
+
+        check_centrifugal_ramp(speed)
     model = build_bearing(case, base, speed.start)
     r = case.rotor
     if r.transverse_inertia is not None:

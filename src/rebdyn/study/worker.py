@@ -71,7 +71,7 @@ def _context(task: dict, overrides: tuple[str, ...]):
     from pathlib import Path
 
     from ..cases.loader import apply_overrides, case_from_mapping, resolve
-    from ..continuation import SweepContext
+    from ..continuation import SweepContext, constant_speed
 
     key = (task["hash"], overrides)
     hit = _CACHE.get(key)
@@ -81,7 +81,7 @@ def _context(task: dict, overrides: tuple[str, ...]):
     data = apply_overrides(task["case"], list(overrides))
     case = case_from_mapping(data, "study point " + json.dumps(list(overrides)))
     base = Path(task["base"]) if task["base"] else None
-    plan = resolve(case, base)
+    plan = resolve(constant_speed(case), base)  # every point runs at constant speed
     if task["mode"] == "branches" or case.sweep is not None:
         # the settings of `rebdyn sweep`: its point duration, transient and
         # minimum number of saved revolutions
