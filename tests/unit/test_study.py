@@ -86,6 +86,7 @@ def test_points_list(tmp_path):
     ('[study]\ngrid = { "loads.fy" = [] }\n', "at least one value"),
     ('[study]\ngrid = { "sweep.speeds" = ["1:2:3"] }\n', "defines the units"),
     ('[study]\ngrid = { "speed.shaft" = ["1 rpm"] }\n', "speeds come from"),
+    ('[study]\ngrid = { "speed.end" = ["1 rpm"] }\n', "every study point runs at constant"),
     ('[study]\ngrid = { "loads.fy" = ["1 kN"] }\nfoo = 1\n', "unknown key 'study.foo'"),
     ('[study]\ngrid = { "loads.fy" = ["1 kN"] }\npoints = [{ "loads.fy" = "1 kN" }]\n',
      "not both"),

@@ -99,6 +99,9 @@ def check_study_fields(case) -> None:
         if key in _FIXED:
             raise InputError(f"study key {key!r} is invalid: it defines the units of the study; "
                              "run one study per value instead")
+        if key in ("speed.end", "speed.ramp_time"):
+            raise InputError(f"study key {key!r} is invalid: every study point runs at constant "
+                             "speed, so speed.end and speed.ramp_time do not apply")
         if key in _SPEED_KEYS and (st.sweep == "speed" or case.sweep is not None):
             raise InputError(f"study key {key!r} is invalid: the speeds come from "
                              "[sweep].speeds here")
