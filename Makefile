@@ -3,6 +3,10 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# Numba's disk cache primed by `rebdyn warmup` (docs/dynamics.md, "Start-up and
+# compile time"); redone when a source changes, as the cache is keyed by them
+PRIMED := $(VENV)/.primed
+SOURCES := $(shell find src/rebdyn -name '*.py' -o -name '*.toml')
 export MPLBACKEND ?= Agg
 
 .PHONY: install demo test bench lint clean
@@ -13,15 +17,19 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test,parallel]"
 	touch $(STAMP)
 
-install: $(STAMP)
+$(PRIMED): $(STAMP) $(SOURCES)
+	$(BIN)/rebdyn warmup --quiet
+	touch $(PRIMED)
 
-demo: $(STAMP)
+install: $(PRIMED)
+
+demo: $(PRIMED)
 	$(BIN)/rebdyn demo --out demo-output
 
-test: $(STAMP)
+test: $(PRIMED)
 	$(BIN)/python -m pytest -q
 
-bench: $(STAMP)
+bench: $(PRIMED)
 	$(BIN)/python -m benchmarks
 
 lint: $(STAMP)

@@ -5,20 +5,29 @@ from __future__ import annotations
 import hashlib
 import os
 import sys
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
-
-try:
-    __version__ = version("rebdyn")
-except PackageNotFoundError:  # running from a source tree
-    __version__ = "0.0.0+unknown"
 
 __all__ = ["__version__", "numba_cache_dir"]
 
 
+def __getattr__(name: str):
+    """``__version__`` on first use: ``importlib.metadata`` costs ~0.2 s of
+    start-up that ``rebdyn --help`` and ``rebdyn catalogue`` do not need (PEP 562)."""
+    if name != "__version__":
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        v = version("rebdyn")
+    except PackageNotFoundError:  # running from a source tree
+        v = "0.0.0+unknown"
+    globals()["__version__"] = v
+    return v
+
+
 def _source_hash() -> str:
     pkg = Path(__file__).parent
-    h = hashlib.sha1(__version__.encode())
+    h = hashlib.sha1()
     for p in sorted(pkg.rglob("*.py")):
         h.update(p.relative_to(pkg).as_posix().encode())
         h.update(p.read_bytes())

@@ -34,7 +34,10 @@ DIMENSIONS = {
 def _registry():
     import pint
 
-    ureg = pint.UnitRegistry()
+    try:  # pint's parsed definitions cached on disk: ~0.5 s less of every start-up
+        ureg = pint.UnitRegistry(cache_folder=":auto:")
+    except OSError:  # no writable cache folder
+        ureg = pint.UnitRegistry()
     ureg.define("micron = micrometer = um")
     return ureg
 

@@ -23,6 +23,7 @@ def test_run_json_summary():
         assert set(out[key]) == {"min", "mean", "max"} and len(out[key]["mean"]) == 5
     assert out["bearing_force"]["mean"][1] == pytest.approx(3000, rel=0.2)
     assert out["stats"]["steps"] > 100 and out["stats"]["integration_seconds"] >= 0
+    assert out["stats"]["compile_seconds"] >= 0  # apart from the loop's time
 
 
 def test_run_flags_and_repeat_from_result(tmp_path):

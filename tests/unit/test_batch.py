@@ -44,7 +44,7 @@ def assert_same(a, b, timing_too=False):
         assert a[name].values.tobytes() == b[name].values.tobytes(), name
     assert set(a.attrs) == set(b.attrs)
     for k, v in a.attrs.items():
-        if k == "stats_integration_seconds" and not timing_too:
+        if k in ("stats_integration_seconds", "stats_compile_seconds") and not timing_too:
             continue
         assert np.asarray(v).tobytes() == np.asarray(b.attrs[k]).tobytes(), k
 

@@ -69,6 +69,27 @@ def test_tableau_shapes_and_row_sums():
     assert d8._E3[12] == 0.0 and d8._E5[12] == 0.0
 
 
+def test_tableau_is_package_data_equal_to_scipys_bit_for_bit():
+    """The tableau ships with rebdyn (no import of SciPy's private module); where
+    SciPy still has ``_ivp.dop853_coefficients`` every value is the same double."""
+    import inspect
+
+    from rebdyn.integrate import dop853_tableau as tab
+
+    assert "dop853_coefficients" not in inspect.getsource(d8)
+    try:
+        from scipy.integrate._ivp import dop853_coefficients as sc
+    except ImportError as exc:  # a SciPy release moved it: the package data stands alone
+        pytest.skip(f"scipy.integrate._ivp.dop853_coefficients is not importable: {exc}")
+    assert (tab.N_STAGES, tab.N_STAGES_EXTENDED) == (sc.N_STAGES, sc.N_STAGES_EXTENDED)
+    for name, ours in (("A", d8._A), ("B", d8._B), ("C", d8._C), ("E3", d8._E3),
+                       ("E5", d8._E5), ("D", d8._D)):
+        theirs = np.asarray(getattr(sc, name))
+        assert ours.shape == theirs.shape, name
+        assert ours.dtype == np.float64, name
+        assert ours.tobytes() == theirs.astype(np.float64).tobytes(), name
+
+
 def test_order_conditions_of_the_8th_order_weights():
     A, b, c = d8._A[:12, :12], d8._B, d8._C[:12]
     for k in range(1, 9):  # bushy trees: sum b c^(k-1) = 1/k

@@ -25,7 +25,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal
 
 __all__ = ["Spectrum", "Peak", "amplitude_spectrum", "find_peaks", "label_frequency"]
 
@@ -81,6 +80,8 @@ def amplitude_spectrum(x, dt: float, window: str = "hann", detrend: bool = True)
         raise ValueError(f"sample interval dt = {dt!r} must be positive")
     if detrend:
         x = x - x.mean()
+    from scipy import signal  # here, not at import: ~0.5 s of every rebdyn start-up
+
     w = np.ones(x.size) if window in ("rect", "boxcar", "none") else signal.get_window(
         window, x.size, fftbins=True
     )
@@ -167,6 +168,8 @@ def find_peaks(
     a = A[sel]
     if a.size < 3 or a.max() <= 0:
         return []
+    from scipy import signal
+
     idx, _ = signal.find_peaks(a, height=rel_height * a.max())
     idx = idx + 1
     peaks = []

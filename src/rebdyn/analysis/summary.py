@@ -46,6 +46,7 @@ def run_summary(ds) -> dict:
             "steps": int(ds.attrs.get("stats_steps", 0)),
             "rejected_steps": int(ds.attrs.get("stats_rejected_steps", 0)),
             "integration_seconds": float(ds.attrs.get("stats_integration_seconds", float("nan"))),
+            "compile_seconds": float(ds.attrs.get("stats_compile_seconds", float("nan"))),
         },
     }
     fs = out["frequencies"]["fs"]

@@ -114,6 +114,9 @@ def run_cmd(
         base = Path(ds0.attrs.get("case_base", ".")) if ds0.attrs.get("case_base") else None
     else:
         c, base = read_case(case, extra)
+    from ..integrate import refuse_unsupported  # before building: no compilation yet
+
+    refuse_unsupported(c.model.force, c.model.reading, c.integrator.method)
     with _RunProgress(quiet) as bar:
         bar.stage("building the system")
         plan = resolve(c, base)
@@ -191,7 +194,8 @@ def _print_summary(c, s, out) -> None:
     fb, fe = s["bearing_force"], s["unbalance_force"]
     print(f"bearing force y: {fb['min'][1]:.1f} .. {fb['max'][1]:.1f} N (mean {fb['mean'][1]:.1f})")
     print(f"unbalance force y: {fe['min'][1]:.1f} .. {fe['max'][1]:.1f} N")
-    print(f"{s['stats']['steps']} steps in {s['stats']['integration_seconds']:.3g} s")
+    print(f"{s['stats']['steps']} steps in {s['stats']['integration_seconds']:.3g} s "
+          f"(compiling or loading the compiled loop: {s['stats']['compile_seconds']:.3g} s)")
     if out:
         print(f"result: {out}")
 

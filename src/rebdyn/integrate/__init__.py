@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from ..errors import InputError
 
 __all__ = ["RK4", "Adaptive", "ScipyIVP", "SaveAt", "RK4_STABILITY", "ADAPTIVE_METHODS",
-           "solver_from"]
+           "solver_from", "refuse_unsupported", "step_reading_refusal"]
 
 #: Largest dt x |lambda| accepted for RK4 (the imaginary-axis limit is 2 sqrt 2).
 RK4_STABILITY = 2.8
@@ -164,3 +164,29 @@ def solver_from(solver) -> RK4 | Adaptive | ScipyIVP:
         return names[solver.lower()]()
     raise InputError(f"solver {solver!r} is unknown: use RK4(), Adaptive(), ScipyIVP() or "
                      f"one of {', '.join(names)}")
+
+
+#: The integrator names of a case (``integrator.method``) and of ``--integrator``,
+#: as the step-reading refusal names them.
+_SOLVER_TEXT = {"adaptive": "adaptive Dormand-Prince", "dopri5": "adaptive Dormand-Prince",
+                "dop853": "adaptive DOP853", "scipy": "SciPy DOP853"}
+
+
+def step_reading_refusal(solver_name: str) -> InputError:
+    """The refusal of the Wang-Zhu ``step`` reading by a solver without fixed steps."""
+    return InputError(
+        f"the wang-zhu 'step' reading is defined per accepted fixed step and is not "
+        f"supported by the {solver_name} integrator: use RK4, or reading='equilibrium'"
+    )
+
+
+def refuse_unsupported(force: str, reading: str | None, method: str) -> None:
+    """Refuse, from the names alone, a force model the integrator does not support
+    (the Wang-Zhu ``step`` reading with anything but RK4).
+
+    Pure Python and called by ``rebdyn run`` before the case is built, so the
+    refusal comes before any compilation (building the bearing model compiles
+    its kernels on a cold cache); the integrators repeat the check on the
+    built system (:func:`rebdyn.integrate._common.refuse_step_reading`)."""
+    if force == "wang-zhu" and (reading or "step") == "step" and method != "rk4":
+        raise step_reading_refusal(_SOLVER_TEXT.get(method, method))

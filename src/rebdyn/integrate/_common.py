@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 import warnings
 from dataclasses import dataclass, field
 
@@ -15,7 +16,7 @@ from ..forces import FM_TV, FM_WZ_STEP
 from ..system import System
 
 __all__ = ["LOOP_OPTIONS", "Raw", "failure", "atol_vector", "save_times", "refuse_step_reading",
-           "watched"]
+           "watched", "compile_for"]
 
 #: Options of the compiled time-loop entries (RK4, DOPRI5, DOP853, batched RK4).
 #: ``parallel=True`` although the serial entries hold no parallel loop: Numba's
@@ -57,10 +58,9 @@ class Raw:
 def refuse_step_reading(system: System, solver_name: str) -> None:
     """Refuse the wang-zhu ``step`` reading for a solver without fixed steps."""
     if system.force_id == FM_WZ_STEP:
-        raise InputError(
-            f"the wang-zhu 'step' reading is defined per accepted fixed step and is not "
-            f"supported by the {solver_name} integrator: use RK4, or reading='equilibrium'"
-        )
+        from . import step_reading_refusal
+
+        raise step_reading_refusal(solver_name)
 
 
 def _likely_cause(system: System, status: int, dt, omega) -> str:
@@ -124,6 +124,20 @@ def save_times(system: System, t_end: float, save) -> np.ndarray:
                          f"{t_end!r} s")
     n = int(math.floor((t_end - save.transient) / dt * (1 + 1e-12))) + 1
     return save.transient + dt * np.arange(n)
+
+
+def compile_for(entry, args) -> float:
+    """Compile ``entry`` (a Numba dispatcher) for the types of ``args``, or load
+    it from Numba's disk cache, without calling it; returns the seconds spent.
+
+    The integrators call this before they start their clock, so that
+    ``stats_integration_seconds`` is the compiled loop's time alone and
+    ``stats_compile_seconds`` the compilation (or cache load) of its entry;
+    the later call dispatches to the same machine code (the argument types
+    are the ones the call itself computes)."""
+    t0 = time.perf_counter()
+    entry.compile(tuple(entry.typeof_pyval(a) for a in args))
+    return time.perf_counter() - t0
 
 
 def watched(loop, args, hist, t_end: float, progress=None, interval: float = 0.2):

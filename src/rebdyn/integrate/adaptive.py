@@ -24,6 +24,7 @@ from ._common import (
     LOOP_OPTIONS,
     Raw,
     atol_vector,
+    compile_for,
     failure,
     refuse_step_reading,
     save_times,
@@ -279,13 +280,12 @@ def run_adaptive(
     out_F = np.zeros((ts.size, n))
     out_Fe = np.zeros((ts.size, n))
     xfail = np.zeros(2 * n)
+    loop = DOPRI5_LOOPS[system.force_id, n]
+    args = (x0, float(t_end), ts, float(solver.rtol), atol, int(solver.max_steps), packed.args,
+            (out_x, out_F, out_Fe, xfail))
+    compile_seconds = compile_for(loop, args)
     t0 = time.perf_counter()
-    status, t, nacc, nrej, saved = watched(
-        DOPRI5_LOOPS[system.force_id, n],
-        (x0, float(t_end), ts, float(solver.rtol), atol, int(solver.max_steps), packed.args,
-         (out_x, out_F, out_Fe, xfail)),
-        packed.hist, float(t_end), progress,
-    )
+    status, t, nacc, nrej, saved = watched(loop, args, packed.hist, float(t_end), progress)
     elapsed = time.perf_counter() - t0
     if status != 0:
         raise failure(system, status, t, xfail, n, bound=packed.sf[eq.SF_BOUND : eq.SF_BOUND + 5])
@@ -294,6 +294,7 @@ def run_adaptive(
         out_x[:saved],
         out_F[:saved],
         out_Fe[:saved],
-        stats={"steps": int(nacc), "rejected_steps": int(nrej), "integration_seconds": elapsed},
+        stats={"steps": int(nacc), "rejected_steps": int(nrej), "integration_seconds": elapsed,
+               "compile_seconds": compile_seconds},
         settings={"atol_vector": atol},
     )

@@ -29,7 +29,7 @@ from ..errors import InputError, RebdynError
 from ..forces import FM_AFFINE, FM_RESTORING, FM_TV, FM_WZ_STEP
 from ..system import frequency_bound
 from . import RK4, SaveAt, solver_from
-from ._common import Raw, failure
+from ._common import Raw, compile_for, failure
 from .rk4 import rk4_loop, rk4_prepare
 
 __all__ = ["simulate_batch", "BATCH_LOOPS"]
@@ -233,9 +233,12 @@ def _run_group(key, pts: list, every: int) -> float:
     status = np.zeros(P, dtype=np.int64)
     step = np.zeros(P, dtype=np.int64)
     saved = np.zeros(P, dtype=np.int64)
+    entry = BATCH_LOOPS[fm, n]
+    args = (x0, dt, nsteps, s_tr, ev, *stacked, out_t, out_x, out_F, out_Fe, xfail, status, step,
+            saved)
+    compile_seconds = compile_for(entry, args)
     t0 = time.perf_counter()
-    _launch(BATCH_LOOPS[fm, n], (x0, dt, nsteps, s_tr, ev, *stacked, out_t, out_x, out_F,
-                                 out_Fe, xfail, status, step, saved))
+    _launch(entry, args)
     elapsed = time.perf_counter() - t0
     work = float(nsteps.sum()) or 1.0
     for i, pt in enumerate(pts):
@@ -252,7 +255,8 @@ def _run_group(key, pts: list, every: int) -> float:
             out_t[i, :k].copy(), out_x[i, :k].copy(), out_F[i, :k].copy(),
             out_Fe[i, :k].copy(),
             stats={"steps": int(pt.nsteps), "rejected_steps": 0,
-                   "integration_seconds": elapsed * pt.nsteps / work},
+                   "integration_seconds": elapsed * pt.nsteps / work,
+                   "compile_seconds": compile_seconds},
             settings={
                 "dt": pt.dt,
                 "omega_max": -1.0 if pt.omega is None else pt.omega,
@@ -288,12 +292,12 @@ def simulate_batch(
     Each point is prepared exactly as :func:`rebdyn.simulation.simulate`
     prepares it and integrated by the same compiled RK4 loop, so every
     returned dataset is bitwise identical to ``simulate`` of that system
-    alone, attributes included (except ``stats_integration_seconds``, see
-    below). Points with the same force model, number of coordinates and
-    array shapes (the same bearing and force-table size; loads, speeds,
-    clearances and damping may differ) are stacked and run in one compiled
-    call, ``prange`` over the points; other points form other groups, each
-    one call.
+    alone, attributes included (except the timings ``stats_integration_seconds``
+    and ``stats_compile_seconds``, see below). Points with the same force
+    model, number of coordinates and array shapes (the same bearing and
+    force-table size; loads, speeds, clearances and damping may differ) are
+    stacked and run in one compiled call, ``prange`` over the points; other
+    points form other groups, each one call.
 
     Parameters
     ----------
@@ -331,7 +335,9 @@ def simulate_batch(
     list of xarray.Dataset
         One per system, in order (or the exception with ``errors="return"``).
         ``stats_integration_seconds`` is the point's share of its group's
-        compiled call, the call's wall time x (its steps / the group's steps).
+        compiled call, the call's wall time x (its steps / the group's steps);
+        ``stats_compile_seconds`` the compilation (or cache load) of the
+        group's entry before that call, excluded from the former.
 
     Examples
     --------

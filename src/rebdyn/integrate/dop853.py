@@ -4,9 +4,9 @@ The method and its control are those of the code DOP853 of Hairer, Norsett &
 Wanner, *Solving Ordinary Differential Equations I*, 2nd ed., Springer 1993:
 sections II.5 (the Dormand-Prince 8th-order pair), II.10 (the code DOP853
 with its embedded 5th- and 3rd-order error estimate), II.6 (dense output)
-and II.4 (step-size control, HINIT). The tableau is Hairer's; it is taken at
-import from SciPy (``scipy.integrate._ivp.dop853_coefficients``, itself a
-copy of the Fortran DOP853 constants) rather than retyped, and stored in
+and II.4 (step-size control, HINIT). The tableau is Hairer's, kept as data in
+:mod:`rebdyn.integrate.dop853_tableau` (tested bit for bit against SciPy's
+copy of the Fortran DOP853 constants where SciPy has it) and stored in
 module-level arrays (Numba compiles them in as constants).
 
 One step ``y -> y1 = y + h sum_i b_i k_i`` (order 8, 12 stages, FSAL):
@@ -42,16 +42,17 @@ import time
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _dc
 
 from .. import equations as eq
 from ..forces import FM_AFFINE, FM_RESTORING, FM_TV
 from ..system import Packed, System
 from . import Adaptive, SaveAt
+from . import dop853_tableau as _dc
 from ._common import (
     LOOP_OPTIONS,
     Raw,
     atol_vector,
+    compile_for,
     failure,
     refuse_step_reading,
     save_times,
@@ -61,7 +62,7 @@ from .adaptive import _save
 
 __all__ = ["dop853_loop", "run_dop853", "DOP853_LOOPS"]
 
-# Hairer's DOP853 tableau (from SciPy, see the module docstring). Row 12 of A
+# Hairer's DOP853 tableau (rebdyn.integrate.dop853_tableau). Row 12 of A
 # holds the 8th-order weights b (C[12] = 1), rows 13..15 the dense-output
 # stages; E3, E5 (13 weights, the last, for f(t + h, y1), zero) the 3rd- and
 # 5th-order error weights; D (4, 16) the dense-output rows F3..F6.
@@ -76,7 +77,7 @@ _D = np.ascontiguousarray(_dc.D, dtype=np.float64)
 if (_NS, _NX, _A.shape, _B.shape, _C.shape, _E3.shape, _E5.shape, _D.shape) != (
     12, 16, (16, 16), (12,), (16,), (13,), (13,), (4, 16)
 ) or not np.array_equal(_A[_NS, :_NS], _B):
-    raise ImportError("scipy.integrate._ivp.dop853_coefficients has an unexpected layout")
+    raise ImportError("rebdyn.integrate.dop853_tableau has an unexpected layout")
 
 # step-size control of DOP853: safety, 1/fac1, 1/fac2, exponent 1/8
 _SAFE = 0.9
@@ -305,13 +306,12 @@ def run_dop853(
     out_F = np.zeros((ts.size, n))
     out_Fe = np.zeros((ts.size, n))
     xfail = np.zeros(2 * n)
+    loop = DOP853_LOOPS[system.force_id, n]
+    args = (x0, float(t_end), ts, float(solver.rtol), atol, int(solver.max_steps), packed.args,
+            (out_x, out_F, out_Fe, xfail))
+    compile_seconds = compile_for(loop, args)
     t0 = time.perf_counter()
-    status, t, nacc, nrej, saved = watched(
-        DOP853_LOOPS[system.force_id, n],
-        (x0, float(t_end), ts, float(solver.rtol), atol, int(solver.max_steps), packed.args,
-         (out_x, out_F, out_Fe, xfail)),
-        packed.hist, float(t_end), progress,
-    )
+    status, t, nacc, nrej, saved = watched(loop, args, packed.hist, float(t_end), progress)
     elapsed = time.perf_counter() - t0
     if status != 0:
         raise failure(system, status, t, xfail, n, bound=packed.sf[eq.SF_BOUND : eq.SF_BOUND + 5])
@@ -320,6 +320,7 @@ def run_dop853(
         out_x[:saved],
         out_F[:saved],
         out_Fe[:saved],
-        stats={"steps": int(nacc), "rejected_steps": int(nrej), "integration_seconds": elapsed},
+        stats={"steps": int(nacc), "rejected_steps": int(nrej), "integration_seconds": elapsed,
+               "compile_seconds": compile_seconds},
         settings={"atol_vector": atol},
     )

@@ -23,7 +23,7 @@ from ..errors import InputError
 from ..forces import FM_AFFINE, FM_RESTORING, FM_TV, FM_WZ_STEP
 from ..system import Packed, System, frequency_bound
 from . import RK4, RK4_STABILITY, SaveAt
-from ._common import LOOP_OPTIONS, Raw, failure, watched
+from ._common import LOOP_OPTIONS, Raw, compile_for, failure, watched
 
 __all__ = ["rk4_loop", "run_rk4", "rk4_step_size", "rk4_prepare"]
 
@@ -197,12 +197,11 @@ def run_rk4(
     out_F = np.zeros((nsave, n))
     out_Fe = np.zeros((nsave, n))
     xfail = np.zeros(2 * n)
+    loop = RK4_LOOPS[system.force_id, n]
+    args = (x0, dt, nsteps, s_tr, save.every, packed.args, (out_t, out_x, out_F, out_Fe, xfail))
+    compile_seconds = compile_for(loop, args)
     t0 = time.perf_counter()
-    status, step, saved = watched(
-        RK4_LOOPS[system.force_id, n],
-        (x0, dt, nsteps, s_tr, save.every, packed.args, (out_t, out_x, out_F, out_Fe, xfail)),
-        packed.hist, t_end, progress,
-    )
+    status, step, saved = watched(loop, args, packed.hist, t_end, progress)
     elapsed = time.perf_counter() - t0
     if status != 0:
         raise failure(
@@ -220,7 +219,8 @@ def run_rk4(
         out_x[:saved],
         out_F[:saved],
         out_Fe[:saved],
-        stats={"steps": int(nsteps), "rejected_steps": 0, "integration_seconds": elapsed},
+        stats={"steps": int(nsteps), "rejected_steps": 0, "integration_seconds": elapsed,
+               "compile_seconds": compile_seconds},
         settings={
             "dt": dt,
             "omega_max": -1.0 if omega is None else omega,

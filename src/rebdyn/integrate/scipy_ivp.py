@@ -16,7 +16,7 @@ from .. import equations as eq
 from ..errors import InputError
 from ..system import Packed, System
 from . import SaveAt, ScipyIVP
-from ._common import Raw, atol_vector, failure, refuse_step_reading, save_times
+from ._common import Raw, atol_vector, compile_for, failure, refuse_step_reading, save_times
 
 __all__ = ["run_scipy", "compiled_rhs_function"]
 
@@ -48,6 +48,8 @@ def run_scipy(system: System, packed: Packed, x0: np.ndarray, t_end: float, solv
         return float(np.min(bound - np.abs(x[:n])))
 
     escaped.terminal = True
+    scratch = eq.scratch(int(packed.si[eq.SI_Z]))
+    compile_seconds = compile_for(eq.rhs, (0.0, x0, np.empty_like(x0), *packed.args, *scratch))
     t0 = time.perf_counter()
     try:
         sol = solve_ivp(f, (0.0, float(t_end)), x0, method=solver.method, t_eval=ts,
@@ -70,5 +72,5 @@ def run_scipy(system: System, packed: Packed, x0: np.ndarray, t_end: float, solv
         progress(t_end, t_end)  # a Python-level solver: no live progress
     return Raw(sol.t, xs, Fb, Fe,
                stats={"steps": -1, "rejected_steps": -1, "integration_seconds": elapsed,
-                      "rhs_evaluations": int(sol.nfev)},
+                      "compile_seconds": compile_seconds, "rhs_evaluations": int(sol.nfev)},
                settings={"atol_vector": atol})

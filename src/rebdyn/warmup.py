@@ -1,0 +1,184 @@
+"""Prime Numba's disk cache: compile, once, what the built-in cases run.
+
+``rebdyn warmup`` (and ``make install``, which calls it) runs every built-in
+case (``rebdyn case list``) briefly, through the same code as ``rebdyn run``
+(case, bearing model, static solution, integrator, summary), with every force
+model and every integrator that supports it, so that every compiled kernel and
+time-loop entry those runs use is compiled and written to Numba's cache
+(:data:`rebdyn.numba_cache_dir`, keyed by a hash of rebdyn's sources). A later
+first run then loads the machine code instead of compiling it. What it costs
+and what it saves: docs/dynamics.md, "Start-up and compile time".
+
+Each run is a few milliseconds of simulated time: the machine code does not
+depend on the duration, only on the argument types, which are those of a
+full run. Runs are spread over ``jobs``
+processes (:func:`prime`); a run whose code is in the cache already costs its
+load only, so the warm-up is idempotent and cheap when repeated.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+
+__all__ = ["Task", "tasks", "run_task", "prime"]
+
+#: Force models (``model.force``, ``model.reading``) primed for every case.
+MODELS = (
+    ("restoring", None),
+    ("wang-zhu", "step"),
+    ("wang-zhu", "equilibrium"),
+    ("time-varying-stiffness", None),
+)
+#: The integrators of ``rebdyn run --integrator``.
+INTEGRATORS = ("rk4", "adaptive", "dop853", "scipy")
+
+
+@dataclass(frozen=True)
+class Task:
+    """One short run: a built-in case with a force model, an integrator and
+    the degrees of freedom (``auto`` as ``rebdyn run``; ``all`` for the
+    five-coordinate entries); ``batch`` runs it through
+    :func:`rebdyn.integrate.batch.simulate_batch` (the study entries)."""
+
+    case: str
+    force: str
+    reading: str | None
+    integrator: str
+    dofs: str = "auto"
+    batch: bool = False
+
+    def label(self) -> str:
+        model = self.force + (f" ({self.reading})" if self.reading else "")
+        extra = (" dofs=all" if self.dofs == "all" else "") + (" batch" if self.batch else "")
+        return f"{self.case}: {model}, {self.integrator}{extra}"
+
+    def overrides(self, fy: str | None) -> list[str]:
+        o = [f'model.force="{self.force}"', f'integrator.method="{self.integrator}"',
+             'run.duration="2 ms"', 'run.transient="0 s"', f'run.dofs="{self.dofs}"']
+        if self.reading:
+            o.append(f'model.reading="{self.reading}"')
+        if self.force == "time-varying-stiffness":
+            o.append(f'model.reference_load="{fy or "1 kN"}"')
+        return o
+
+
+def _own_model(case: str) -> tuple[str, str | None]:
+    from .cases import read_case
+
+    m = read_case(case)[0].model
+    return m.force, (m.reading if m.force == "wang-zhu" else None)
+
+
+def tasks(full: bool = False) -> list[Task]:
+    """The runs of the warm-up: every built-in case with its own force model
+    and with ``restoring``, each with every integrator that supports it (the
+    Wang-Zhu ``step`` reading: RK4 only), planar as ``rebdyn run`` chooses for
+    these cases. ``full`` adds the other force models (:data:`MODELS`), the
+    five-coordinate entries and the batched RK4 entries of studies."""
+    from .cases import builtin_names
+    from .errors import InputError
+    from .integrate import refuse_unsupported
+
+    out = []
+    for case in builtin_names():
+        models = MODELS if full else list(dict.fromkeys([_own_model(case), MODELS[0]]))
+        for force, reading in models:
+            for integrator in INTEGRATORS:
+                try:
+                    refuse_unsupported(force, reading, integrator)
+                except InputError:
+                    continue
+                out.append(Task(case, force, reading, integrator))
+                if full and integrator != "scipy":
+                    out.append(Task(case, force, reading, integrator, dofs="all"))
+                if full and integrator == "rk4":
+                    out.append(Task(case, force, reading, integrator, batch=True))
+                    out.append(Task(case, force, reading, integrator, dofs="all", batch=True))
+    return out
+
+
+def run_task(task: Task) -> float:
+    """Run one warm-up task as ``rebdyn run`` would; returns its seconds."""
+    from .analysis.summary import run_summary
+    from .cases import read_case, resolve
+    from .cases.loader import builtin_text
+
+    t0 = time.perf_counter()
+    import tomllib
+
+    fy = tomllib.loads(builtin_text(task.case)).get("loads", {}).get("fy")
+    c, base = read_case(task.case, task.overrides(fy))
+    plan = resolve(c, base)
+    if task.batch:
+        from .integrate.batch import simulate_batch
+
+        (ds,) = simulate_batch([plan.system], plan.duration, plan.solver, plan.save,
+                               dofs=plan.dofs)
+    else:
+        from .simulation import simulate
+
+        ds = simulate(plan.system, plan.duration, plan.solver, plan.save, dofs=plan.dofs)
+    run_summary(ds)
+    return time.perf_counter() - t0
+
+
+def _worker_init(cache_dir: str) -> None:
+    os.environ["NUMBA_CACHE_DIR"] = cache_dir
+
+
+def prime(jobs: int | None = None, full: bool = False, report=print) -> float:
+    """Compile (or load) everything the warm-up tasks use; returns the seconds.
+
+    The SciPy task of each case runs here first: it compiles the bearing
+    kernels, the static solution and the generic right-hand side, which all
+    later tasks load from the cache. The others, one time-loop entry each,
+    run on ``jobs`` processes (default: the CPU count, at most 4); a helper
+    two entries share (the initial step of DOPRI5, of DOP853) may be compiled
+    by two processes at once, which costs time, not correctness."""
+    from . import numba_cache_dir
+
+    t0 = time.perf_counter()
+    todo = tasks(full)
+    first = {}
+    for t in todo:
+        if t.integrator == "scipy" and t.force == "restoring" and not t.batch:
+            first.setdefault(t.case, t)
+    for t in first.values():
+        report(f"warm-up {t.label()}: {run_task(t):.1f} s")
+    # the longest compilations first, so that the processes end together
+    cost = {"dop853": 0, "adaptive": 1, "rk4": 2, "scipy": 3}
+    rest = sorted((t for t in todo if t not in first.values()),
+                  key=lambda t: (t.dofs == "auto", cost[t.integrator]))
+    jobs = min(os.cpu_count() or 1, 4) if jobs is None else max(int(jobs), 1)
+    if jobs == 1 or len(rest) <= 1:
+        for t in rest:
+            report(f"warm-up {t.label()}: {run_task(t):.1f} s")
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        # a task whose entry another case's task compiles (the same argument
+        # types: same force model, integrator, coordinates) waits for it
+        seen: set = set()
+        waves: tuple[list, list] = ([], [])
+        for t in rest:
+            key = (t.force, t.reading, t.integrator, t.dofs, t.batch)
+            waves[key in seen].append(t)
+            seen.add(key)
+        ctx = mp.get_context("spawn")  # no fork of a process with Numba threads
+        with ProcessPoolExecutor(jobs, mp_context=ctx, initializer=_worker_init,
+                                 initargs=(numba_cache_dir,)) as pool:
+            for wave in waves:
+                for t, s in zip(wave, pool.map(run_task, wave), strict=True):
+                    report(f"warm-up {t.label()}: {s:.1f} s")
+    total = time.perf_counter() - t0
+    report(f"warm-up done: {len(todo)} runs in {total:.1f} s, cache {numba_cache_dir}")
+    return total
+
+
+if __name__ == "__main__":  # pragma: no cover
+    import sys
+
+    prime(full="--all" in sys.argv)
