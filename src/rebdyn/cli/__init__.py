@@ -12,7 +12,16 @@ import sys
 import typer
 
 from ..errors import ComputationError, InputError
-from . import bearing_cmds, demo_cmd, plot_cmd, reproduce_cmd, run_cmds, study_cmd, sweep_cmd
+from . import (
+    bearing_cmds,
+    demo_cmd,
+    plot_cmd,
+    reproduce_cmd,
+    run_cmds,
+    study_cmd,
+    sweep_cmd,
+    warmup_cmd,
+)
 from .modes_cmd import register as register_modes
 
 __all__ = ["app", "main"]
@@ -38,6 +47,7 @@ sweep_cmd.register(app)
 plot_cmd.register(app)
 study_cmd.register(app)
 register_modes(app)
+warmup_cmd.register(app)
 
 
 def main(argv: list[str] | None = None) -> int:
