@@ -1,0 +1,219 @@
+"""Pseudo-arclength continuation of periodic orbits in one parameter.
+
+Unknowns ``y = (x0, lam)``; the branch is ``H(y) = phi_{kT(lam)}(x0; lam) - x0 = 0``.
+With scaled variables (``x0 / sx``, ``lam / sl``), unit tangent ``t`` (the null vector
+of ``[H_x, H_lam]``, oriented like the previous one) and step ``ds``, the predictor is
+``y + ds t`` and the corrector solves by Newton (Keller 1977; Seydel 2010, Sec. 4.5)::
+
+    H(y) = 0,   t . (y - y_pred) = 0,
+
+so it passes folds in ``lam``. ``H_x = M - I`` comes from the variational equations,
+``H_lam`` by a central difference in ``lam`` (two flows without the matrix). Step-size
+control: ``ds`` grows by 1.5 after a corrector of at most 3 iterations, halves after a
+failed one, and the run stops below ``ds_min``. A change in the number of multipliers
+outside the unit circle between two points is a bifurcation (:mod:`.floquet`); its
+parameter is interpolated linearly on the sign change of its test function.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+
+import numpy as np
+
+from ..errors import ComputationError
+from .floquet import FOLD, NS, PD, classify_crossing, floquet, is_stable, test_functions
+from .flow import flow, flow_states
+from .shooting import shoot
+
+__all__ = ["Point", "Bifurcation", "Branch", "continue_orbits", "switch_period_doubling"]
+
+
+@dataclass
+class Point:
+    lam: float
+    x0: np.ndarray
+    period: float
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    stable: bool
+
+
+@dataclass
+class Bifurcation:
+    kind: str
+    lam: float
+    index: int  # the point after the crossing
+    x0: np.ndarray
+
+
+@dataclass
+class Branch:
+    points: list = dc_field(default_factory=list)
+    bifurcations: list = dc_field(default_factory=list)
+    order: int = 1
+    status: str = "range"
+    steps: int = 0  # accepted continuation steps
+    rejected: int = 0
+
+
+def _residual(make, x0, lam, order):
+    fld = make(lam)
+    xT, M = flow(fld, x0, 0.0, order * fld.period, order * fld.steps)
+    return xT - x0, M, fld
+
+
+def _h_lam(make, x0, lam, order, dl):
+    fp = make(lam + dl)
+    fm = make(lam - dl)
+    xp, _ = flow(fp, x0, 0.0, order * fp.period, order * fp.steps, want_phi=False)
+    xm, _ = flow(fm, x0, 0.0, order * fm.period, order * fm.steps, want_phi=False)
+    return (xp - xm) / (2.0 * dl)
+
+
+def _orbit_scale(fld, x0, order):
+    """Per-coordinate scale: the largest |x_j(t)| over the orbit, floored at 1e-3 of the
+    largest of them within each half of the state (positions, velocities)."""
+    xs = flow_states(fld, x0, 0.0, order * fld.period, order * fld.steps)
+    a = np.max(np.abs(xs), axis=0)
+    n = a.size
+    h = n // 2 if n % 2 == 0 else n
+    out = a.copy()
+    for lo, hi in ((0, h), (h, n)):
+        if hi > lo:
+            top = max(float(np.max(a[lo:hi])), 1e-300)
+            out[lo:hi] = np.maximum(a[lo:hi], 1e-3 * top)
+    return out
+
+
+def _tangent(A, prev):
+    """Unit null vector of the n x (n+1) matrix ``A``, oriented along ``prev``."""
+    n1 = A.shape[1]
+    B = np.vstack([A, prev[None, :]])
+    rhs = np.zeros(n1)
+    rhs[-1] = 1.0
+    t = np.linalg.solve(B, rhs)
+    return t / np.linalg.norm(t)
+
+
+def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5, ds_max=0.1,
+                    max_points=400, tol=1e-8, max_iter=8, orbit=None):
+    """Follow the periodic orbits of ``make(lam)`` (a :class:`~.field.Field` factory) from
+    ``lam0`` towards ``lam_end``; ``ds`` in units of ``|lam_end - lam0|`` (scaled
+    arclength). Returns a :class:`Branch`; stops when ``lam`` leaves the range, after
+    ``max_points`` or when the step falls below ``ds_min`` (``status`` says which)."""
+    sl = abs(lam_end - lam0)
+    if not sl > 0:
+        raise ValueError("continuation: empty parameter range")
+    direction = 1.0 if lam_end > lam0 else -1.0
+    lo, hi = min(lam0, lam_end), max(lam0, lam_end)
+    if orbit is None:
+        orbit = shoot(make(lam0), x_guess, order=order)
+    x = orbit.x0.copy()
+    n = x.size
+    sx = _orbit_scale(make(lam0), x, order)
+    br = Branch(order=order)
+    lam = lam0
+    dl = 1e-6 * sl
+    eye = np.eye(n)
+
+    def jac_scaled(M, hl):
+        return np.hstack([(M - eye) * sx[None, :] / sx[:, None], (hl * sl / sx)[:, None]])
+
+    def add_point(lam, x, M):
+        mu = floquet(M)
+        br.points.append(Point(lam, x.copy(), order * make(lam).period, mu, M.copy(),
+                               is_stable(mu)))
+
+    r, M, _ = _residual(make, x, lam, order)
+    add_point(lam, x, M)
+    prev = np.zeros(n + 1)
+    prev[-1] = direction
+    t = _tangent(jac_scaled(M, _h_lam(make, x, lam, order, dl)), prev)
+    while len(br.points) < max_points:
+        y = np.concatenate([x / sx, [lam / sl]])
+        ok = False
+        while not ok:
+            yp = y + ds * t
+            yc = yp.copy()
+            iters = 0
+            for iters in range(1, max_iter + 1):  # noqa: B007 (used after the loop)
+                xc, lc = yc[:n] * sx, yc[n] * sl
+                r, M, _ = _residual(make, xc, lc, order)
+                if not np.all(np.isfinite(r)):
+                    break
+                hl = _h_lam(make, xc, lc, order, dl)
+                A = np.vstack([jac_scaled(M, hl), t[None, :]])
+                F = np.concatenate([r / sx, [t @ (yc - yp)]])
+                d = np.linalg.solve(A, -F)
+                yc = yc + d
+                if np.max(np.abs(d)) < tol:
+                    ok = True
+                    break
+            if ok:
+                break
+            br.rejected += 1
+            ds *= 0.5
+            if ds < ds_min:
+                br.status = "step"
+                return br
+        x, lam = yc[:n] * sx, yc[n] * sl
+        r, M, _ = _residual(make, x, lam, order)
+        hl = _h_lam(make, x, lam, order, dl)
+        # rescale to the new orbit's amplitudes (the tangent follows the change of scale)
+        sx_new = _orbit_scale(make(lam), x, order)
+        t[:n] *= sx / sx_new
+        sx = sx_new
+        t = _tangent(jac_scaled(M, hl), t / np.linalg.norm(t))
+        br.steps += 1
+        pa = br.points[-1]
+        add_point(lam, x, M)
+        _detect(br, pa, br.points[-1], len(br.points) - 1)
+        if iters <= 3:
+            ds = min(ds * 1.5, ds_max)
+        if lam < lo - 1e-12 * sl or lam > hi + 1e-12 * sl:
+            br.status = "range"
+            return br
+    br.status = "points"
+    return br
+
+
+def _detect(br, pa, pb, index):
+    kind = classify_crossing(pa.multipliers, pb.multipliers)
+    if kind is None:
+        return
+    ga = test_functions(pa.monodromy, pa.multipliers)
+    gb = test_functions(pb.monodromy, pb.multipliers)
+    k = {FOLD: 0, PD: 1, NS: 2}[kind]
+    a, b = ga[k], gb[k]
+    w = a / (a - b) if (a - b) != 0 and a * b <= 0 else 0.5
+    lam = pa.lam + w * (pb.lam - pa.lam)
+    x0 = pa.x0 + w * (pb.x0 - pa.x0)
+    br.bifurcations.append(Bifurcation(kind, float(lam), index, x0))
+
+
+def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
+    """The period-2k branch born at period doubling ``bif`` of ``branch`` (order k):
+    from the orbit past the flip, step along the eigenvector of the multiplier -1 and
+    shoot with period ``2 k T``; then continue it towards ``lam_end``."""
+    pb = branch.points[bif.index]
+    mu, V = np.linalg.eig(pb.monodromy)
+    v = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
+    v = v / np.max(np.abs(v))
+    scale = max(float(np.max(np.abs(pb.x0))), 1e-300)
+    order = 2 * branch.order
+    for sgn in (1.0, -1.0):
+        guess = pb.x0 + sgn * amplitude * scale * v
+        try:
+            orb = shoot(make(pb.lam), guess, order=order)
+        except ComputationError:
+            continue
+        # not the period-1 orbit again
+        fld = make(pb.lam)
+        xh, _ = flow(fld, orb.x0, 0.0, branch.order * fld.period,
+                     branch.order * fld.steps, want_phi=False)
+        if np.max(np.abs(xh - orb.x0)) > 1e-5 * scale:
+            return continue_orbits(make, pb.lam, lam_end, orb.x0, order=order, orbit=orb, **kw)
+    raise ComputationError(f"branch switching: no period-{order} orbit found near the "
+                           f"period doubling at {bif.lam:.6g}")
