@@ -150,3 +150,25 @@ def test_monodromy_determinant_is_liouville():
     fld = ex.duffing(0.1, 1.0, 0.5, 0.3, 1.4)
     o = shoot(fld, np.array([0.5, 0.0]))
     assert abs(np.prod(o.multipliers)) == pytest.approx(math.exp(-0.1 * fld.period), rel=1e-8)
+
+
+def test_period_doubling_cascade_of_the_driven_pendulum():
+    """Taylor, *Classical Mechanics* (2005), Sec. 12.5 (w = 2 pi, w0 = 1.5 w, beta = w0/4):
+    period doublings at gamma = 1.0663, 1.0793, 1.0821 — located by continuation with
+    branch switching at each flip (the brief asks for 1 %; checked to 0.05 %)."""
+    from rebdyn.periodic.arclength import switch_period_doubling
+
+    make = lambda g: ex.pendulum(g, steps=400)  # noqa: E731
+    f = make(1.06)
+    x, _ = flow(f, np.zeros(2), 0.0, 50 * f.period, 50 * f.steps, want_phi=False)
+    o = shoot(f, x)
+    br = continue_orbits(make, 1.06, 1.09, o.x0, orbit=o, ds=0.05, ds_max=0.1)
+    found = []
+    for _ in range(3):
+        pds = [b for b in br.bifurcations if b.kind == PD]
+        assert pds, found
+        found.append(pds[0].lam)
+        if len(found) < 3:
+            br = switch_period_doubling(make, br, pds[0], 1.09, ds=0.05, ds_max=0.1)
+            assert br.order == 2 ** len(found)
+    assert found == pytest.approx([1.0663, 1.0793, 1.0821], rel=5e-4)

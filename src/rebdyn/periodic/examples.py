@@ -16,7 +16,7 @@ from numba import njit
 
 from .field import Field
 
-__all__ = ["linear_oscillator", "mathieu", "duffing"]
+__all__ = ["linear_oscillator", "mathieu", "duffing", "pendulum"]
 
 
 @njit(cache=True)
@@ -76,3 +76,26 @@ def duffing(c, k, alpha, F, W, steps=400):
     """The forced Duffing oscillator, forcing period 2 pi / W."""
     return Field(_duf_f, _duf_j, np.array([c, k, alpha, F, W], dtype=float), 2,
                  2 * math.pi / W, steps)
+
+
+@njit(cache=True)
+def _pen_f(t, x, p, dx):
+    dx[0] = x[1]
+    dx[1] = p[2] * p[1] * p[1] * math.cos(p[3] * t) - 2.0 * p[0] * x[1] \
+        - p[1] * p[1] * math.sin(x[0])
+
+
+@njit(cache=True)
+def _pen_j(t, x, p, J):
+    J[0, 0] = 0.0
+    J[0, 1] = 1.0
+    J[1, 0] = -p[1] * p[1] * math.cos(x[0])
+    J[1, 1] = -2.0 * p[0]
+
+
+def pendulum(gamma, beta=0.75 * math.pi, w0=3 * math.pi, w=2 * math.pi, steps=400):
+    """The driven damped pendulum ``phi'' + 2 beta phi' + w0^2 sin phi = gamma w0^2 cos(w t)``
+    (Taylor, *Classical Mechanics*, 2005, Sec. 12.5: w = 2 pi, w0 = 1.5 w, beta = w0 / 4),
+    p = [beta, w0, gamma, w]."""
+    return Field(_pen_f, _pen_j, np.array([beta, w0, gamma, w], dtype=float), 2,
+                 2 * math.pi / w, steps)
