@@ -12,7 +12,16 @@ import sys
 import typer
 
 from ..errors import ComputationError, InputError
-from . import bearing_cmds, demo_cmd, plot_cmd, reproduce_cmd, run_cmds, study_cmd, sweep_cmd
+from . import (
+    bearing_cmds,
+    continue_cmd,
+    demo_cmd,
+    plot_cmd,
+    reproduce_cmd,
+    run_cmds,
+    study_cmd,
+    sweep_cmd,
+)
 
 __all__ = ["app", "main"]
 
@@ -36,6 +45,7 @@ reproduce_cmd.register(app)
 sweep_cmd.register(app)
 plot_cmd.register(app)
 study_cmd.register(app)
+continue_cmd.register(app)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -22,7 +22,7 @@ from dataclasses import field as dc_field
 
 import numpy as np
 
-from ..errors import ComputationError
+from ..errors import ComputationError, InputError
 from .floquet import FOLD, NS, PD, classify_crossing, floquet, is_stable, test_functions
 from .flow import flow, flow_states
 from .shooting import shoot
@@ -140,13 +140,18 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
             iters = 0
             for iters in range(1, max_iter + 1):  # noqa: B007 (used after the loop)
                 xc, lc = yc[:n] * sx, yc[n] * sl
-                r, M, _ = _residual(make, xc, lc, order)
-                if not np.all(np.isfinite(r)):
+                try:
+                    r, M, _ = _residual(make, xc, lc, order)
+                    if not np.all(np.isfinite(r)):
+                        break
+                    hl = _h_lam(make, xc, lc, order, dl)
+                except (InputError, ComputationError):  # a parameter value the case refuses
                     break
-                hl = _h_lam(make, xc, lc, order, dl)
                 A = np.vstack([jac_scaled(M, hl), t[None, :]])
                 F = np.concatenate([r / sx, [t @ (yc - yp)]])
                 d = np.linalg.solve(A, -F)
+                if not np.max(np.abs(d)) < max(1.0, 10 * ds):  # diverging corrector
+                    break
                 yc = yc + d
                 if np.max(np.abs(d)) < tol:
                     ok = True

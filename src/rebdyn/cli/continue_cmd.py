@@ -1,0 +1,75 @@
+"""``rebdyn continue``: branches of periodic orbits of a case over one parameter."""
+
+from __future__ import annotations
+
+import typer
+
+from ..errors import InputError
+from .common import print_json
+
+
+def continue_cmd(
+    case: str = typer.Argument(..., help="Built-in case name or a TOML case file."),
+    parameter: str = typer.Option(
+        "speed", help="speed (rpm), load (loads.fy, N), clearance (um), eccentricity (um) "
+        "or any case field section.key."),
+    range_: str = typer.Option(..., "--range", help="START:END in the parameter's unit."),
+    sets: list[str] = typer.Option(None, "--set", help="Case field overrides key.path=value."),
+    plot: str = typer.Option(None, help="Write the branch figure (png, pdf, svg)."),
+    sweep: str = typer.Option(None, help="Overlay a `rebdyn sweep` store (.nc) on --plot."),
+    out: str = typer.Option(None, help="Write the branch Dataset (NetCDF, FILE.nc)."),
+    switch: bool = typer.Option(True, help="Follow the period-2 branch of each period "
+                                "doubling."),
+    ds_max: float = typer.Option(0.05, help="Largest step, a fraction of the range."),
+    json_out: bool = typer.Option(False, "--json", help="Print points and bifurcations (SI)."),
+) -> None:
+    """Follow the periodic responses of a case by shooting and pseudo-arclength
+    continuation, with their Floquet multipliers, stability and bifurcations.
+
+    Example: rebdyn continue balanced-rotor --parameter speed --range 5000:30000 --plot bif.png
+    """
+    from ..periodic.case_branch import CaseProblem, parameter_key, parse_range
+
+    _, unit, factor, _ = parameter_key(parameter)
+    a, b = parse_range(range_, unit)
+    if out is not None and not out.endswith(".nc"):
+        raise InputError(f"--out {out!r} is invalid: a branch store is a NetCDF file ending "
+                         "in .nc")
+    if not 0 < ds_max <= 1:
+        raise InputError(f"--ds-max {ds_max} is invalid: it must be in (0, 1]")
+    sw = None
+    if sweep is not None:
+        from ..io import load_dataset
+
+        sw = load_dataset(sweep)
+        if "pp_uy" not in sw or "speed" not in sw.dims:
+            raise InputError(f"--sweep {sweep!r} is invalid: not a `rebdyn sweep` store")
+    problem = CaseProblem(case, parameter, sets)
+    problem(a)  # the case, the model and the forcing period are checked here
+    from ..periodic.case_branch import branch_dataset, branch_json, case_branches
+
+    branches = case_branches(problem, a, b, switch=switch, ds=min(0.02, ds_max),
+                             ds_max=ds_max)
+    ds = branch_dataset(problem, branches)
+    if out is not None:
+        from ..io import save_dataset
+
+        save_dataset(ds, out)
+    if plot is not None:
+        from ..plotting.bifurcation_branches import plot_branches
+
+        plot_branches(ds, plot, sweep=sw, scale=1.0 / factor, unit=unit)
+    if json_out:
+        print_json(branch_json(ds))
+        return
+    print(f"{problem.what}; {ds.sizes['point']} orbits on {len(branches)} branch(es)")
+    for k, p in zip(ds.bifurcation_kind.values, ds.bifurcation_parameter.values, strict=True):
+        print(f"  {k:<16} at {p / factor:.6g} {unit}")
+    if out:
+        print(f"branches: {out}")
+    if plot:
+        print(f"figure: {plot}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("continue")(continue_cmd)

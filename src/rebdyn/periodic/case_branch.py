@@ -1,0 +1,225 @@
+"""Branches of periodic orbits of a case over one case field (``rebdyn continue``).
+
+The continuation parameter is a case field changed through the case overrides (the
+``--set key.path=value`` mechanism of :mod:`rebdyn.cases`): each value rebuilds the
+system, then :func:`rebdyn.periodic.rotor_field.rotor_field` gives the field. Aliases
+with units: ``speed`` (``speed.shaft``, rpm), ``load`` (``loads.fy``, N), ``clearance``
+(``bearing.clearance``, um), ``eccentricity`` (``unbalance.eccentricity``, um); any other
+``section.key`` is set to the bare number. The Dataset (:func:`branch_dataset`) holds the
+parameter in SI.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import xarray as xr
+
+from ..errors import ComputationError, InputError
+from .arclength import continue_orbits, switch_period_doubling
+from .floquet import PD
+from .flow import flow, flow_states
+from .rotor_field import rotor_field
+from .shooting import shoot
+
+__all__ = ["ALIASES", "parse_range", "parameter_key", "CaseProblem", "case_branches",
+           "branch_dataset", "branch_json"]
+
+#: alias: (case key, unit in the range, factor to SI, SI unit)
+ALIASES = {
+    "speed": ("speed.shaft", "rpm", math.pi / 30.0, "rad/s"),
+    "load": ("loads.fy", "N", 1.0, "N"),
+    "clearance": ("bearing.clearance", "um", 1e-6, "m"),
+    "eccentricity": ("unbalance.eccentricity", "um", 1e-6, "m"),
+}
+
+
+def parameter_key(name: str):
+    """``(key, unit, factor, si_unit)`` of a ``--parameter`` (module doc)."""
+    if name in ALIASES:
+        return ALIASES[name]
+    parts = name.split(".")
+    if len(parts) < 2 or not all(p.strip() for p in parts):
+        raise InputError(f"--parameter {name!r} is invalid: it must be "
+                         f"{', '.join(ALIASES)} or a case field section.key (e.g. damping.beta)")
+    return name, "", 1.0, ""
+
+
+def parse_range(text: str, unit: str = ""):
+    """``(start, end)`` from ``'START:END'`` (numbers in the parameter's unit)."""
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        a, b = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise InputError(f"--range {text!r} is invalid: use START:END, numbers"
+                         + (f" in {unit}" if unit else "") + ", e.g. 5000:30000") from None
+    if not (math.isfinite(a) and math.isfinite(b)) or a == b:
+        raise InputError(f"--range {text!r} is empty: START and END must be finite and differ")
+    return a, b
+
+
+class CaseProblem:
+    """``make(lam)``: the field of the case with the parameter set to ``lam`` (cached)."""
+
+    def __init__(self, case: str, parameter: str, overrides=None, dofs=None):
+        self.case = case
+        self.key, self.unit, self.factor, self.si_unit = parameter_key(parameter)
+        self.parameter = parameter
+        self.overrides = list(overrides or [])
+        self.dofs = dofs
+        self._cache: dict = {}
+        self._steps = None
+        self.what = ""
+        self._base = None
+
+    def _speed_field(self, lam):
+        """The base field with the shaft speed changed: the speed enters Eq. 1 only through
+        the speed slots (unbalance, gyroscopic terms, cage angle) when the bearing has no
+        centrifugal terms; the period scales as 1 / speed."""
+        from .. import equations as eq
+
+        fld, w0 = self._base
+        w = lam * self.factor
+        if not w > 0:
+            raise InputError(f"--parameter speed = {lam:g} rpm is invalid: it must be > 0")
+        sf = fld.p[0].copy()
+        sf[eq.SF_WS0] = w
+        sf[eq.SF_WS1] = w
+        hist = fld.p[5].copy()
+        p = (sf,) + fld.p[1:5] + (hist,) + tuple(a.copy() for a in fld.p[6:])
+        return dataclasses.replace(fld, p=p, period=fld.period * w0 / w)
+
+    def _setting(self, lam):
+        v = repr(float(lam))
+        return f'{self.key}="{v} {self.unit}"' if self.unit else f"{self.key}={v}"
+
+    def system(self, lam):
+        from ..cases import read_case, resolve
+
+        c, base = read_case(self.case, self.overrides + [self._setting(lam)])
+        plan = resolve(c, base)
+        return plan, c
+
+    def __call__(self, lam):
+        lam = float(lam)
+        got = self._cache.get(lam)
+        if got is not None:
+            return got
+        if self._base is not None:  # speed without centrifugal terms: only the speed slots
+            fld = self._speed_field(lam)
+            self._cache[lam] = fld
+            return fld
+        plan, c = self.system(lam)
+        fld, x0, what = rotor_field(plan.system, self.dofs or plan.dofs,
+                                    c.integrator.steps_per_revolution, where=f"case {self.case!r}")
+        if self.key == "speed.shaft" and not getattr(c.bearing, "centrifugal", True):
+            self._base = (fld, float(plan.system.speed.start))
+        if self._steps is None:
+            self._steps = fld.steps
+            self.what = what
+            self.x_static = x0
+        fld = dataclasses.replace(fld, steps=self._steps)
+        if len(self._cache) > 64:
+            self._cache.clear()
+        self._cache[lam] = fld
+        return fld
+
+
+def _start(problem, lam0, transient_periods, load_dir=1):
+    fld = problem(lam0)
+    x = np.array(problem.x_static, dtype=float)
+    plan, _ = problem.system(lam0)
+    # start displaced along the load, then let the transient decay
+    loads = plan.system.loads
+    n = x.size // 2
+    for i in range(min(n, 2)):
+        if loads[i] != 0:
+            x[i] = 1e-6 * np.sign(loads[i])
+    x, _ = flow(fld, x, 0.0, transient_periods * fld.period, transient_periods * fld.steps,
+                want_phi=False)
+    if not np.all(np.isfinite(x)):
+        raise ComputationError(f"the transient at {lam0:g} {problem.unit} left the finite range")
+    return shoot(fld, x)
+
+
+def case_branches(problem, lam0, lam1, transient_periods=400, switch=True, **kw):
+    """The main branch from ``lam0`` to ``lam1`` and, with ``switch``, the period-2 branch
+    of each of its period doublings: a list of :class:`~.arclength.Branch`."""
+    orb = _start(problem, lam0, transient_periods)
+    main = continue_orbits(problem, lam0, lam1, orb.x0, orbit=orb, **kw)
+    out = [main]
+    if switch:
+        for b in main.bifurcations:
+            if b.kind == PD:
+                try:
+                    out.append(switch_period_doubling(problem, main, b, lam1, **kw))
+                except ComputationError:
+                    pass
+    return out
+
+
+def _measures(problem, p):
+    fld = problem(p.lam)
+    xs = flow_states(fld, p.x0, 0.0, p.period, int(round(p.period / fld.period)) * fld.steps)
+    uy = xs[:, 1]
+    return float(np.ptp(xs[:, 0])), float(np.ptp(uy)), float(np.mean(uy))
+
+
+def branch_dataset(problem, branches) -> xr.Dataset:
+    """The branches as one Dataset: dims ``point``, ``multiplier``, ``state``, ``bifurcation``."""
+    rows = []
+    for k, br in enumerate(branches):
+        for p in br.points:
+            rows.append((k, br.order, p, _measures(problem, p)))
+    n = rows[0][2].x0.size
+    mu = np.array([r[2].multipliers for r in rows])
+    f = problem.factor
+    bifs = [(k, b) for k, br in enumerate(branches) for b in br.bifurcations]
+    ds = xr.Dataset(
+        {
+            "branch": ("point", np.array([r[0] for r in rows])),
+            "order": ("point", np.array([r[1] for r in rows])),
+            "period": ("point", np.array([r[2].period for r in rows]), {"units": "s"}),
+            "pp_ux": ("point", np.array([r[3][0] for r in rows]), {"units": "m"}),
+            "pp_uy": ("point", np.array([r[3][1] for r in rows]), {"units": "m"}),
+            "mean_uy": ("point", np.array([r[3][2] for r in rows]), {"units": "m"}),
+            "x0": (("point", "state"), np.array([r[2].x0 for r in rows])),
+            "multiplier_re": (("point", "multiplier"), mu.real),
+            "multiplier_im": (("point", "multiplier"), mu.imag),
+            "stable": ("point", np.array([r[2].stable for r in rows])),
+            "bifurcation_kind": ("bifurcation", np.array([b.kind for _, b in bifs], dtype=str)),
+            "bifurcation_parameter": ("bifurcation", np.array([b.lam * f for _, b in bifs]),
+                                      {"units": problem.si_unit}),
+            "bifurcation_branch": ("bifurcation", np.array([k for k, _ in bifs], dtype=int)),
+        },
+        coords={"parameter": ("point", np.array([r[2].lam * f for r in rows]),
+                              {"units": problem.si_unit, "case_key": problem.key})},
+        attrs={"case": problem.case, "parameter": problem.parameter,
+               "parameter_key": problem.key, "forcing": problem.what,
+               "state_size": n, "method": "single shooting, RK4 with variational equations, "
+               "pseudo-arclength continuation (docs/periodic.md)"},
+    )
+    return ds
+
+
+def branch_json(ds: xr.Dataset) -> dict:
+    """``points`` and ``bifurcations`` (SI) of a branch Dataset."""
+    pts = []
+    for i in range(ds.sizes["point"]):
+        pts.append({
+            "parameter": float(ds.parameter[i]), "branch": int(ds.branch[i]),
+            "period": float(ds.period[i]), "pp_uy": float(ds.pp_uy[i]),
+            "multipliers": [[float(a), float(b)] for a, b in
+                            zip(ds.multiplier_re[i].values, ds.multiplier_im[i].values,
+                                strict=True)],
+            "stable": bool(ds.stable[i]),
+        })
+    bifs = [{"kind": str(k), "parameter": float(p), "branch": int(b)} for k, p, b in
+            zip(ds.bifurcation_kind.values, ds.bifurcation_parameter.values,
+                ds.bifurcation_branch.values, strict=True)]
+    return {"case": ds.attrs["case"], "parameter": ds.attrs["parameter_key"],
+            "forcing": ds.attrs["forcing"], "points": pts, "bifurcations": bifs}

@@ -1,0 +1,61 @@
+"""Branches of periodic orbits: p-p uy over the parameter, stable solid, unstable dashed,
+bifurcations marked, optionally over a ``rebdyn sweep`` store (docs/periodic.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .bearing import save_figure
+
+__all__ = ["plot_branches"]
+
+_MARK = {"fold": ("o", "tab:red"), "period-doubling": ("s", "tab:green"),
+         "neimark-sacker": ("^", "tab:purple")}
+
+
+def plot_branches(ds, path, sweep=None, scale=1.0, unit=""):
+    """Write the figure of branch Dataset ``ds`` to ``path``; ``sweep`` a sweep Dataset
+    (dims direction, speed) drawn as points; ``scale`` converts the SI parameter to the
+    axis unit."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    lam = ds.parameter.values * scale
+    pp = ds.pp_uy.values * 1e6
+    st = ds.stable.values
+    br = ds.branch.values
+    for k in np.unique(br):
+        idx = np.where(br == k)[0]
+        color = f"C{int(k) % 10}"
+        for a, b in zip(idx[:-1], idx[1:], strict=True):
+            ls = "-" if (st[a] and st[b]) else "--"
+            ax.plot(lam[[a, b]], pp[[a, b]], ls, color=color, lw=1.2)
+        ax.plot([], [], "-", color=color, label=f"branch {int(k)} (order {int(ds.order[idx[0]])})")
+    ax.plot([], [], "k--", lw=1, label="unstable")
+    for kind, (m, c) in _MARK.items():
+        sel = ds.bifurcation_kind.values == kind
+        if np.any(sel):
+            p = ds.bifurcation_parameter.values[sel] * scale
+            y = np.interp(p, *_sorted(lam, pp))
+            ax.plot(p, y, m, color=c, ms=6, ls="none", label=kind)
+    if sweep is not None:
+        for d, m in (("up", "^"), ("down", "v")):
+            if "direction" in sweep.dims and d in sweep.direction.values:
+                s = sweep.sel(direction=d)
+                ax.plot(s.speed.values * scale, s.pp_uy.values * 1e6, m, ms=3, color="0.5",
+                        ls="none", label=f"sweep {d}")
+    ax.set_xlabel(f"{ds.attrs.get('parameter', 'parameter')}" + (f" ({unit})" if unit else ""))
+    ax.set_ylabel("p-p uy (um)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    out = save_figure(fig, path)
+    plt.close(fig)
+    return out
+
+
+def _sorted(x, y):
+    i = np.argsort(x)
+    return x[i], y[i]
