@@ -21,6 +21,7 @@ def continue_cmd(
     switch: bool = typer.Option(True, help="Follow the period-2 branch of each period "
                                 "doubling."),
     ds_max: float = typer.Option(0.05, help="Largest step, a fraction of the range."),
+    max_points: int = typer.Option(400, help="Most orbits per branch."),
     json_out: bool = typer.Option(False, "--json", help="Print points and bifurcations (SI)."),
 ) -> None:
     """Follow the periodic responses of a case by shooting and pseudo-arclength
@@ -35,6 +36,8 @@ def continue_cmd(
     if out is not None and not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a branch store is a NetCDF file ending "
                          "in .nc")
+    if max_points < 2:
+        raise InputError(f"--max-points {max_points} is invalid: it must be >= 2")
     if not 0 < ds_max <= 1:
         raise InputError(f"--ds-max {ds_max} is invalid: it must be in (0, 1]")
     sw = None
@@ -49,7 +52,15 @@ def continue_cmd(
     from ..periodic.case_branch import branch_dataset, branch_json, case_branches
 
     branches = case_branches(problem, a, b, switch=switch, ds=min(0.02, ds_max),
-                             ds_max=ds_max)
+                             ds_max=ds_max, max_points=max_points)
+    import sys
+
+    for k, br in enumerate(branches):
+        if br.status != "range":
+            why = "--max-points reached" if br.status == "points" else "step size too small"
+            last = br.points[-1].lam
+            print(f"rebdyn: warning: branch {k} stopped at {last:.6g} {unit} before the end of "
+                  f"the range ({why})", file=sys.stderr)
     ds = branch_dataset(problem, branches)
     if out is not None:
         from ..io import save_dataset

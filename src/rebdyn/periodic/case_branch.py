@@ -157,8 +157,10 @@ def case_branches(problem, lam0, lam1, transient_periods=400, switch=True, **kw)
             if b.kind == PD:
                 try:
                     out.append(switch_period_doubling(problem, main, b, lam1, **kw))
-                except ComputationError:
-                    pass
+                except ComputationError as exc:  # reported, the main branch is kept
+                    import sys
+
+                    print(f"rebdyn: warning: {exc}", file=sys.stderr)
     return out
 
 

@@ -1,0 +1,56 @@
+"""Linear time-periodic stability maps: Floquet stability of the linearisation about the
+static equilibrium path over a grid of two case fields (docs/periodic.md).
+
+For the ``wang-zhu`` equilibrium reading of Eqs. 17-18 (the affine table of Eqs. 9-11,
+``Fb = W + k~(u_e(phi)) (u - u_e(phi))``) Eq. 1 is linear in ``u`` with coefficients
+periodic in the cage angle (period ``1/fb``): the homogeneous part, whose monodromy is
+the same from any state, decides whether the response stays bounded (Floquet; a
+parametric resonance where ``max |mu| > 1``). The unbalance only adds a forcing. Each grid
+point is one monodromy (variational equations, :mod:`.flow`); a plain loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .case_branch import parameter_key
+from .floquet import floquet
+from .flow import flow
+from .rotor_field import rotor_field
+
+__all__ = ["ltp_map"]
+
+
+def _setting(key, unit, v):
+    return f'{key}="{float(v)!r} {unit}"' if unit else f"{key}={float(v)!r}"
+
+
+def ltp_map(case, p1, v1, p2, v2, overrides=None) -> xr.Dataset:
+    """``max |mu|`` and stability of the linearisation over ``v1 x v2`` (values of the
+    parameters ``p1``, ``p2`` in their units, see :func:`.case_branch.parameter_key`)."""
+    from ..cases import read_case, resolve
+
+    k1, u1, f1, s1 = parameter_key(p1)
+    k2, u2, f2, s2 = parameter_key(p2)
+    base = list(overrides or []) + ['model.force="wang-zhu"', 'model.reading="equilibrium"',
+                                    'unbalance.eccentricity="0 um"']
+    rho = np.full((len(v1), len(v2)), np.nan)
+    kind = np.empty((len(v1), len(v2)), dtype=object)
+    for i, a in enumerate(v1):
+        for j, b in enumerate(v2):
+            c, bp = read_case(case, base + [_setting(k1, u1, a), _setting(k2, u2, b)])
+            fld, x0, _ = rotor_field(resolve(c, bp).system, where=f"case {case!r}")
+            _, M = flow(fld, x0, 0.0, fld.period, fld.steps)
+            mu = floquet(M)
+            rho[i, j] = float(np.abs(mu[0]))
+            m = mu[0]
+            kind[i, j] = ("stable" if rho[i, j] <= 1 + 1e-6 else
+                          "complex" if abs(m.imag) > 1e-9 else
+                          "flip" if m.real < 0 else "real")
+    return xr.Dataset(
+        {"spectral_radius": ((p1, p2), rho), "stable": ((p1, p2), rho <= 1 + 1e-6),
+         "kind": ((p1, p2), kind.astype(str))},
+        coords={p1: (p1, np.asarray(v1, float) * f1, {"units": s1}),
+                p2: (p2, np.asarray(v2, float) * f2, {"units": s2})},
+        attrs={"case": case, "model": "wang-zhu equilibrium (affine table), eccentricity 0"})
