@@ -1,0 +1,35 @@
+"""The linear time-periodic stability map of the wang-zhu equilibrium reading."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rebdyn.cases import read_case, resolve
+from rebdyn.periodic.flow import flow
+from rebdyn.periodic.ltp_map import ltp_map
+from rebdyn.periodic.rotor_field import rotor_field
+
+
+def test_spectral_radius_is_the_growth_of_perturbations():
+    """For an affine (linear time-periodic) model the difference of two solutions grows
+    like rho^N over N periods (Floquet): measured with the flow alone (no variational
+    equations), against the map's max |mu|."""
+    ds = ltp_map("wang-zhu-2019", "speed", [18000.0], "load", [1500.0, 4000.0])
+    c, b = read_case("wang-zhu-2019", ['model.reading="equilibrium"',
+                                       'unbalance.eccentricity="0 um"',
+                                       'speed.shaft="18000.0 rpm"', 'loads.fy="1500.0 N"'])
+    fld, x0, _ = rotor_field(resolve(c, b).system)
+    rho = float(ds.spectral_radius.values[0, 0])
+    assert rho > 1.2 and not bool(ds.stable.values[0, 0])
+    rng = np.random.default_rng(1)
+    d = rng.standard_normal(x0.size) * 1e-9
+    d[2:] *= 1e3
+    n = 40
+    xa, _ = flow(fld, x0, 0.0, n * fld.period, n * fld.steps, want_phi=False)
+    xb, _ = flow(fld, x0 + d, 0.0, n * fld.period, n * fld.steps, want_phi=False)
+    xa2, _ = flow(fld, x0, 0.0, (n + 10) * fld.period, (n + 10) * fld.steps, want_phi=False)
+    xb2, _ = flow(fld, x0 + d, 0.0, (n + 10) * fld.period, (n + 10) * fld.steps,
+                  want_phi=False)
+    growth = (np.linalg.norm(xb2[:2] - xa2[:2]) / np.linalg.norm(xb[:2] - xa[:2])) ** 0.1
+    assert growth == pytest.approx(rho, rel=0.02)
