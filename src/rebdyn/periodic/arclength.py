@@ -200,25 +200,28 @@ def _detect(br, pa, pb, index):
 
 def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
     """The period-2k branch born at period doubling ``bif`` of ``branch`` (order k):
-    from the orbit past the flip, step along the eigenvector of the multiplier -1 and
-    shoot with period ``2 k T``; then continue it towards ``lam_end``."""
-    pb = branch.points[bif.index]
-    mu, V = np.linalg.eig(pb.monodromy)
-    v = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
-    v = v / np.max(np.abs(v))
-    scale = max(float(np.max(np.abs(pb.x0))), 1e-300)
+    from the orbits on both sides of the flip (a supercritical or a subcritical one),
+    step along the eigenvector of the multiplier nearest -1 by ``amplitude`` and 10 x
+    ``amplitude`` of the orbit's size and shoot with period ``2 k T``; then continue the
+    first orbit found that is not the period-k one towards ``lam_end``."""
     order = 2 * branch.order
-    for sgn in (1.0, -1.0):
-        guess = pb.x0 + sgn * amplitude * scale * v
-        try:
-            orb = shoot(make(pb.lam), guess, order=order)
-        except ComputationError:
-            continue
-        # not the period-1 orbit again
+    for idx in (bif.index, bif.index - 1):
+        pb = branch.points[idx]
+        mu, V = np.linalg.eig(pb.monodromy)
+        v = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
+        sx = _orbit_scale(make(pb.lam), pb.x0, branch.order)
+        v = v / np.max(np.abs(v) / sx)
         fld = make(pb.lam)
-        xh, _ = flow(fld, orb.x0, 0.0, branch.order * fld.period,
-                     branch.order * fld.steps, want_phi=False)
-        if np.max(np.abs(xh - orb.x0)) > 1e-5 * scale:
-            return continue_orbits(make, pb.lam, lam_end, orb.x0, order=order, orbit=orb, **kw)
+        for amp in (amplitude, 10 * amplitude):
+            for sgn in (1.0, -1.0):
+                try:
+                    orb = shoot(fld, pb.x0 + sgn * amp * v, order=order)
+                except (ComputationError, np.linalg.LinAlgError):
+                    continue
+                xh, _ = flow(fld, orb.x0, 0.0, branch.order * fld.period,
+                             branch.order * fld.steps, want_phi=False)
+                if np.max(np.abs(xh - orb.x0) / sx) > 1e-4:  # not the period-k orbit
+                    return continue_orbits(make, pb.lam, lam_end, orb.x0, order=order,
+                                           orbit=orb, **kw)
     raise ComputationError(f"branch switching: no period-{order} orbit found near the "
                            f"period doubling at {bif.lam:.6g}")
