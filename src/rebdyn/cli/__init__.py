@@ -14,7 +14,9 @@ import typer
 from ..errors import ComputationError, InputError
 from . import (
     bearing_cmds,
+    continue_cmd,
     demo_cmd,
+    modes_cmd,
     plot_cmd,
     reproduce_cmd,
     run_cmds,
@@ -22,7 +24,6 @@ from . import (
     sweep_cmd,
     warmup_cmd,
 )
-from .modes_cmd import register as register_modes
 
 __all__ = ["app", "main"]
 
@@ -46,7 +47,8 @@ reproduce_cmd.register(app)
 sweep_cmd.register(app)
 plot_cmd.register(app)
 study_cmd.register(app)
-register_modes(app)
+modes_cmd.register(app)
+continue_cmd.register(app)
 warmup_cmd.register(app)
 
 
