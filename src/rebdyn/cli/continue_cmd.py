@@ -24,8 +24,10 @@ def continue_cmd(
     max_points: int = typer.Option(400, help="Most orbits per branch."),
     json_out: bool = typer.Option(False, "--json", help="Print points and bifurcations (SI)."),
 ) -> None:
-    """Follow the periodic responses of a case by shooting and pseudo-arclength
-    continuation, with their Floquet multipliers, stability and bifurcations.
+    """Follow a case's periodic orbits over a parameter: stability and bifurcations.
+
+    Shooting and pseudo-arclength continuation, with the orbits' Floquet
+    multipliers, their stability and the bifurcations between them.
 
     Example: rebdyn continue balanced-rotor --parameter speed --range 5000:30000 --plot bif.png
     """
