@@ -41,8 +41,18 @@ def save_dataset(ds: xr.Dataset, path) -> Path:
 
 
 def load_dataset(path) -> xr.Dataset:
-    """Read a NetCDF result fully into memory (the file is closed afterwards)."""
+    """Read a NetCDF result fully into memory (the file is closed afterwards).
+
+    A missing file, a folder, or a file that is not NetCDF (or is truncated)
+    raises :class:`~rebdyn.errors.InputError` naming the file."""
     path = Path(path)
+    if path.is_dir():
+        raise InputError(f"result '{path}' is a folder: give a NetCDF file")
     if not path.is_file():
         raise InputError(f"result file {str(path)!r} does not exist")
-    return xr.load_dataset(path, engine="netcdf4")
+    try:
+        return xr.load_dataset(path, engine="netcdf4")
+    except Exception as exc:  # not NetCDF, truncated, unreadable
+        detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"result file '{path}' is not a readable NetCDF file ({detail})") \
+            from None

@@ -30,8 +30,11 @@ __all__ = ["simulate", "paper_case", "initial_state", "run_attrs", "PAPER_ROTOR_
 PAPER_ROTOR_MASS = 2.14  # kg, Wang & Zhu (2019) section 5
 
 
-def initial_state(system: System, initial, ndof: int):
-    """(u, v, theta0, phi0, label) from None/"static" (Eq. 26), (u, v) or a Dataset."""
+def initial_state(system: System, initial, ndof: int, dofs: str = "planar"):
+    """(u, v, theta0, phi0, label) from None/"static" (Eq. 26), (u, v) or a Dataset.
+
+    ``dofs`` is the setting that gave ``ndof`` (for the message when a planar
+    run meets an initial state with axial or tilt values)."""
     theta0, phi0 = 0.0, None
     if initial is None or (isinstance(initial, str) and initial == "static"):
         u, v, label = system.u_static.copy(), np.zeros(5), "static"
@@ -59,9 +62,29 @@ def initial_state(system: System, initial, ndof: int):
         if label == "static" and np.max(np.abs(u[2:])) < 1e-12:
             u[2:] = 0.0
         else:
-            raise InputError("dofs = 'planar' needs zero axial and tilt initial values: use "
-                             "dofs = 'all'")
+            raise InputError(_not_planar(system, u, v, label, dofs))
     return u, v, theta0, phi0, label
+
+
+def _not_planar(system: System, u, v, label: str, dofs: str) -> str:
+    """Why a planar run cannot start from ``u, v``: the values, where they
+    come from, and what ``dofs = 'auto'`` chose."""
+    names = ("uz", "theta_x", "theta_y")
+    scale = (1e6, 1e6, 1e6)
+    units = ("um", "urad", "urad")
+    shown = ", ".join(f"{names[i]} = {u[2 + i] * scale[i]:.4g} {units[i]}"
+                      for i in range(3) if abs(u[2 + i]) > 1e-12)
+    if not shown:
+        shown = "non-zero axial or tilt velocities"
+    b = system.bearing.bearing
+    name = str(getattr(b, "designation", "the bearing"))
+    source = {"static": f"the static equilibrium (Eq. 26) of {name} under these loads",
+              "dataset": "the last state of the earlier result",
+              "given": "the given initial values"}.get(label, "the initial state")
+    chose = ("dofs = 'auto' chose 'planar' (ux, uy only) because the loads are in x and y "
+             "only, but " if dofs == "auto" else "dofs = 'planar' (ux, uy only) is invalid: ")
+    return (f"{chose}{source} has {shown}: set dofs = 'all' (in a case file run.dofs = "
+            "\"all\", on the command line --set run.dofs=all)")
 
 
 def simulate(
@@ -114,7 +137,7 @@ def simulate(
     if not (isinstance(bound_factor, int | float) and bound_factor > 0):
         raise InputError(f"bound_factor = {bound_factor!r} is invalid: it must be > 0")
     ndof = dof_count(system, dofs)
-    u, v, theta0, phi0, label = initial_state(system, initial, ndof)
+    u, v, theta0, phi0, label = initial_state(system, initial, ndof, dofs)
     packed, x0 = pack(system, ndof, u, v, theta0, phi0, bound_factor)
     if isinstance(solver, RK4):
         from .integrate.rk4 import run_rk4 as run

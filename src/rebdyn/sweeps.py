@@ -416,7 +416,9 @@ def sweep_summary(ds: xr.Dataset) -> dict:
 
 
 def write_sweep_csv(ds: xr.Dataset, path) -> Path:
-    """The sweep table as CSV (one row per direction and speed, SI), atomically."""
+    """The sweep table as CSV, atomically: one row per direction and speed,
+    every quantity in SI (speed in rad/s) and the speed in rpm beside it for
+    reading, each column's unit in its header."""
     import csv
 
     from .atomic import atomic_path
@@ -426,12 +428,13 @@ def write_sweep_csv(ds: xr.Dataset, path) -> Path:
     with atomic_path(path) as tmp:
         with open(tmp, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["direction", "speed [rpm]", "fs [Hz]", "fb [Hz]",
+            w.writerow(["direction", "speed [rad/s]", "speed [rpm]", "fs [Hz]", "fb [Hz]",
                         *(f"{c} [m]" for c in cols), "kind", "failed"])
             for d in ds["direction"].values:
                 b = ds.sel(direction=d)
                 for j in range(ds.sizes["speed"]):
-                    w.writerow([str(d), repr(float(ds["speed_rpm"].values[j])),
+                    w.writerow([str(d), repr(float(ds["speed"].values[j])),
+                                repr(float(ds["speed_rpm"].values[j])),
                                 repr(float(ds["fs"].values[j])), repr(float(ds["fb"].values[j])),
                                 *(repr(float(b[c].values[j])) for c in cols),
                                 str(b["kind"].values[j]), int(b["failed"].values[j])])

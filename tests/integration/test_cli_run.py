@@ -76,7 +76,7 @@ def test_case_commands(tmp_path):
         (("run", "wang-zhu-2019", "--out", "x.txt"), "ending in .nc"),
         (("run", "wang-zhu-2019", "--model", "wang-zhu", "--integrator", "adaptive"), "step"),
         (("run", "--from", "missing.nc"), "does not exist"),
-        (("run",), "give a CASE"),
+        (("run",), "the CASE to run is missing"),
         (("case", "show", "nope"), "not built in"),
         (("case", "check", "missing.toml"), "does not exist"),
         (("run", "wang-zhu-2019", "--dt", "4"), "steps_per_revolution"),

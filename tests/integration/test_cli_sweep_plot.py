@@ -42,7 +42,7 @@ def test_sweep_table_store_and_csv(files):
     assert ds["pp_uy"].attrs["units"] == "m" and ds["fb"].attrs["units"] == "Hz"
     assert "[sweep]" in ds.attrs["case_toml"] and 'duration = "0.02 s"' in ds.attrs["case_toml"]
     csv = (files["dir"] / "sweep.csv").read_text().splitlines()
-    assert csv[0].startswith("direction,speed [rpm]") and len(csv) == 7
+    assert csv[0].startswith("direction,speed [rad/s],speed [rpm]") and len(csv) == 7
 
 
 def test_sweep_json_one_direction(tmp_path):

@@ -111,3 +111,19 @@ def test_continuing_from_a_result_matches_one_long_run():
     second = simulate(s, T, RK4(steps_per_rev=128), initial=first)
     np.testing.assert_allclose(second.u.values[-1], whole.u.values[-1], rtol=0, atol=1e-13)
     np.testing.assert_allclose(second.phi.values[-1], whole.phi.values[-1], rtol=1e-13)
+
+
+def test_scipy_steps_counted_exactly_from_the_evaluations():
+    """SciPy runs reported -1 steps. Every try of an explicit Runge-Kutta pair
+    costs ``n_stages`` evaluations, plus 2 at the start (f(t0) and the
+    initial step choice) and, for DOP853, 3 per step whose dense output gives
+    a saved time (Hairer et al. II.6): RK45 (6 stages, free dense output)
+    pins the count exactly, DOP853 (12) between bounds."""
+    s = paper_case(force="restoring")
+    for method, stages, dense in (("RK45", 6, 0), ("DOP853", 12, 3)):
+        ds = simulate(s, 0.003, ScipyIVP(method, rtol=1e-7), SaveAt(transient=0.001))
+        steps, rejected = ds.attrs["stats_steps"], ds.attrs["stats_rejected_steps"]
+        nfev = ds.attrs["stats_rhs_evaluations"]
+        assert steps > 10 and rejected >= 0
+        assert 2 + stages * (steps + rejected) <= nfev <= 2 + stages * (steps + rejected) \
+            + dense * steps, (method, steps, rejected, nfev)

@@ -257,3 +257,75 @@ def test_failed_unit_recorded_and_study_goes_on(tmp_path):
     assert list(ds.status.values[0]) == ["ok"] * 3
     assert list(ds.kind.values[1]) == ["failed"] * 3 and np.all(np.isnan(ds.pp_uy.values[1]))
     assert ds.attrs["units_failed"] == 3
+
+
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "empty-npz"])
+def test_damaged_part_named_and_computed_again(tmp_path, damage):
+    """A part that cannot be read (cut by a copy, overwritten) is named in one
+    notice, set aside as *.damaged, and its units are computed again to the
+    same numbers; before, a BadZipFile traceback naming no file."""
+    case = write(tmp_path)
+    store = tmp_path / "store"
+    ref = run_study(case, store, workers=0).dataset
+    lines = (store / "record.jsonl").read_text().splitlines()
+    part = store / "parts" / json.loads(lines[1])["part"]
+    n_units = len(json.loads(lines[1])["units"])
+    if damage == "truncate":
+        part.write_bytes(part.read_bytes()[: part.stat().st_size // 2])
+    elif damage == "garbage":
+        part.write_bytes(b"not a zip file")
+    else:  # a valid .npz that is not a part
+        with open(part, "wb") as fh:
+            np.savez(fh, x=np.zeros(2))
+    notices = []
+    r = run_study(case, store, workers=0, notice=notices.append)
+    assert len(notices) == 1 and part.name in notices[0] and "damaged" in notices[0]
+    assert r.computed == n_units and r.skipped == 12 - n_units
+    assert not part.exists() and part.with_name(part.name + ".damaged").is_file()
+    xr.testing.assert_identical(ref, r.dataset)
+    again = []
+    r = run_study(case, store, workers=0, notice=again.append)  # told once, then quiet
+    assert r.computed == 0 and not again
+
+
+def test_damaged_part_without_a_record_line_is_computed_again(tmp_path):
+    case = write(tmp_path)
+    store = tmp_path / "store"
+    ref = run_study(case, store, workers=0).dataset
+    lines = (store / "record.jsonl").read_text().splitlines()
+    (store / "record.jsonl").write_text("\n".join(lines[:-1]) + "\n")  # the last line lost
+    part = store / "parts" / json.loads(lines[-1])["part"]
+    part.write_bytes(b"PK\x03\x04 cut")
+    notices = []
+    r = run_study(case, store, workers=0, notice=notices.append)
+    assert len(notices) == 1 and part.name in notices[0]
+    assert r.computed == len(json.loads(lines[-1])["units"])
+    xr.testing.assert_identical(ref, r.dataset)
+
+
+def test_study_coordinates_carry_their_si_unit(tmp_path):
+    ds = run_study(write(tmp_path), tmp_path / "store", workers=0).dataset
+    assert ds["loads.fy"].attrs["units"] == "N"
+    assert ds["unbalance.eccentricity"].attrs["units"] == "m"
+    np.testing.assert_array_equal(ds["loads.fy"].values, [2000.0, 2000.0, 3000.0, 3000.0])
+    assert ds["unbalance.eccentricity"].values[1] == pytest.approx(5e-6, rel=1e-12)
+
+
+@pytest.mark.parametrize("address", ["foo://bar", "127.0.0.1", "tcp://127.0.0.1", "tcp://:8786",
+                                     "tcp://127.0.0.1:port", ""])
+def test_scheduler_address_refused_at_once(tmp_path, address):
+    from rebdyn.study.runner import check_scheduler_address
+
+    with pytest.raises(InputError, match="tcp://HOST:PORT"):
+        check_scheduler_address(address)
+    with pytest.raises(InputError, match="tcp://HOST:PORT"):
+        run_study(write(tmp_path), tmp_path / "store", scheduler=address)
+    assert not (tmp_path / "store").exists()  # refused before the store is made
+
+
+@pytest.mark.parametrize("address", ["tcp://127.0.0.1:8786", "tls://10.0.0.5:8786",
+                                     "127.0.0.1:8786", "ws://[::1]:8786"])
+def test_scheduler_address_accepted(address):
+    from rebdyn.study.runner import check_scheduler_address
+
+    check_scheduler_address(address)

@@ -131,8 +131,13 @@ def test_jumps_summary_and_csv(tmp_path):
     assert [tuple(map(round, iv)) for iv in s["up_down_differ_rpm"]] == [(14000, 16000)]
     assert s["branches"]["up"]["kind"][0] == "period-1"
     lines = write_sweep_csv(ds, tmp_path / "s.csv").read_text().splitlines()
-    assert lines[0].startswith("direction,speed [rpm],fs [Hz],fb [Hz],pp_uy [m]")
-    assert len(lines) == 1 + 22 and lines[1].startswith("up,1")
+    # SI columns (the speed in rad/s), the rpm beside it for reading
+    assert lines[0].startswith("direction,speed [rad/s],speed [rpm],fs [Hz],fb [Hz],pp_uy [m]")
+    assert len(lines) == 1 + 22 and lines[1].startswith("up,")
+    for row in lines[1:]:
+        f = row.split(",")
+        assert float(f[1]) * 30 / np.pi == pytest.approx(float(f[2]), rel=1e-12)
+        assert float(f[1]) / (2 * np.pi) == pytest.approx(float(f[3]), rel=1e-12)  # fs
 
 
 def test_chunked_run_is_not_bit_identical():

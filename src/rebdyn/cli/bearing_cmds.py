@@ -78,6 +78,10 @@ def bearing_cmd(
     """
     from ..bearings import build_model, static_analysis
 
+    if plot:
+        from ..atomic import check_destination
+
+        check_destination(plot, "--plot")
     b = resolve_bearing(spec, clearance)
     W = load_vector(fx, fy, fz, mx, my)
     omega = 0.0 if speed is None else to_si(number_or_string(speed), "angular_velocity", "--speed")

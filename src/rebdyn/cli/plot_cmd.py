@@ -45,8 +45,9 @@ def plot_cmd(
     if Path(out).suffix.lower() not in FIGURE_FORMATS:
         raise InputError(f"--out {out!r} is invalid: a figure file ends in "
                          f"{', '.join(FIGURE_FORMATS)}")
-    if Path(out).is_dir():
-        raise InputError(f"--out '{out}' is a folder: give a file name")
+    from ..atomic import check_destination
+
+    check_destination(out, "--out")  # a folder, or a folder that cannot hold it
     if fmax is not None and not (math.isfinite(fmax) and fmax > 0):
         raise InputError(f"--fmax {fmax!r} is invalid: it must be a frequency > 0 Hz")
     ds = _load(result)

@@ -90,16 +90,24 @@ def run_cmd(
     Example: rebdyn run wang-zhu-2019 --fy "3 kN" --speed "11000 rpm" --out run.nc
     """
     from ..analysis.summary import run_summary
+    from ..atomic import check_destination, write_or_keep
     from ..cases import case_to_toml, read_case, resolve
     from ..io import load_dataset, save_dataset
     from ..simulation import simulate
 
-    if (case is None) == (from_result is None):
-        raise InputError("give a CASE (built-in name or TOML file) or --from RESULT.nc, not both")
+    if case is None and from_result is None:
+        raise InputError("the CASE to run is missing: give a built-in case name (rebdyn case "
+                         "list), a TOML case file, or --from RESULT.nc")
+    if case is not None and from_result is not None:
+        raise InputError(f"give a CASE ({case!r}) or --from RESULT.nc ({from_result!r}), "
+                         "not both")
     extra = _overrides(speed, fx, fy, eccentricity, model, reading, unbalance, integrator, dt,
                        rtol, atol, duration, transient, decimate, sets)
     if out is not None and not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
+    for flag, dest in (("--out", out), ("--csv", csv)):
+        if dest:  # before the computation: a bad destination costs nothing
+            check_destination(dest, flag)
     if from_result is not None:
         ds0 = load_dataset(from_result)
         text = ds0.attrs.get("case_toml")
@@ -127,11 +135,11 @@ def run_cmd(
         summary = run_summary(ds)
         bar.stage("writing")
         if out:
-            save_dataset(ds, out)
+            write_or_keep(lambda p: save_dataset(ds, p), out, "--out")
         if csv:
             from ..io_csv import write_time_csv
 
-            write_time_csv(ds, csv)
+            write_or_keep(lambda p: write_time_csv(ds, p), csv, "--csv")
     if json_out:
         print_json(summary)
         return
@@ -189,11 +197,24 @@ def _print_summary(c, s, out) -> None:
         print(f"{d:<9}{st['mean'][i] * 1e6:>9.4g} {units[i]:<3}{st['peak_to_peak'][i] * 1e6:>11.4g}"
               f" {units[i]:<3}{st['rms'][i] * 1e6:>8.4g} {units[i]}")
     fb, fe = s["bearing_force"], s["unbalance_force"]
-    print(f"bearing force y: {fb['min'][1]:.1f} .. {fb['max'][1]:.1f} N (mean {fb['mean'][1]:.1f})")
-    print(f"unbalance force y: {fe['min'][1]:.1f} .. {fe['max'][1]:.1f} N")
-    print(f"{s['stats']['steps']} steps in {s['stats']['integration_seconds']:.3g} s")
+    for label, f, mean in (("bearing force", fb, True), ("unbalance force", fe, False)):
+        # x and y always (a load in either shows), z when it carries a force
+        shown = [i for i in range(3) if i < 2 or max(abs(f["min"][i]), abs(f["max"][i])) > 0]
+        print(f"{label}: " + "; ".join(
+            f"{'xyz'[i]} {f['min'][i]:.1f} .. {f['max'][i]:.1f} N"
+            + (f" (mean {f['mean'][i]:.1f})" if mean else "") for i in shown))
+    st = s["stats"]
+    if st["steps"] >= 0:
+        print(f"{st['steps']} {_plural(st['steps'], 'step')} in "
+              f"{st['integration_seconds']:.3g} s")
+    else:  # no step count (an older SciPy result)
+        print(f"integrated in {st['integration_seconds']:.3g} s")
     if out:
         print(f"result: {out}")
+
+
+def _plural(n: int, word: str) -> str:
+    return word if n == 1 else word + "s"
 
 
 @case_app.command("show")

@@ -16,8 +16,9 @@ def study_cmd(
     out: str = typer.Option(None, "--out", help="The study's store folder "
                             "(default <case name>-study); a re-run resumes it."),
     scheduler: str = typer.Option(None, "--scheduler", help="Address of an existing Dask "
-                                  "scheduler, e.g. tls://10.0.0.5:8786 (default: a local "
-                                  "cluster on 127.0.0.1)."),
+                                  "scheduler, e.g. tls://10.0.0.5:8786; refused when it does "
+                                  "not answer within 10 s (default: a local cluster on "
+                                  "127.0.0.1)."),
     workers: int = typer.Option(None, "--workers", help="Worker processes of the local "
                                 "cluster (default: one per core; 0: in this process)."),
     batch: str = typer.Option(None, "--batch", help="Units per Dask task, or 'auto'."),
@@ -35,8 +36,14 @@ def study_cmd(
 
     Example: rebdyn study my-study.toml --out my-study --workers 2
     """
+    from ..atomic import check_destination
     from ..study import run_study
+    from ..study.runner import StudyInterrupted, check_scheduler_address
 
+    if scheduler is not None:
+        check_scheduler_address(scheduler, "--scheduler")
+    if out is not None:
+        check_destination(out, "--out", folder=True)
     if workers is not None and workers < 0:
         raise InputError(f"--workers {workers} is invalid: it must be >= 0")
     if workers is not None and scheduler is not None:
@@ -58,26 +65,42 @@ def study_cmd(
         state["last"] = now
         print(p.line(), file=sys.stderr, flush=True)
 
-    res = run_study(case, out, overrides=list(sets or []), scheduler=scheduler, workers=workers,
-                    security=security, batch=batch, retry_failed=retry_failed, progress=progress)
+    def notice(line: str) -> None:
+        print(f"rebdyn: warning: {line}", file=sys.stderr, flush=True)
+
+    try:
+        res = run_study(case, out, overrides=list(sets or []), scheduler=scheduler,
+                        workers=workers, security=security, batch=batch,
+                        retry_failed=retry_failed, progress=progress, notice=notice)
+    except StudyInterrupted as stop:
+        # long work never loses what it finished: say what the store keeps
+        print(f"rebdyn: interrupted: {stop.recorded} of {stop.total} units recorded in "
+              f"'{stop.store}' ({stop.computed} in this run); run the same command again to "
+              "compute the rest", file=sys.stderr)
+        raise typer.Exit(130) from None
     if json_out:
         print_json(res.summary())
         return
     if quiet:
         return
-    print(f"{res.total} units: {res.skipped} from the store, {res.computed} computed "
-          f"({res.tasks} tasks of up to {res.batch} units) on {res.workers} workers in "
-          f"{res.wall_seconds:.1f} s")
+    print(f"{_n(res.total, 'unit')}: {res.skipped} from the store, {res.computed} computed "
+          f"({_n(res.tasks, 'task')} of up to {_n(res.batch, 'unit')}) on "
+          f"{_n(res.workers, 'worker')} in {res.wall_seconds:.1f} s")
     if res.failed_units:
-        print(f"{len(res.failed_units)} units failed:")
+        print(f"{_n(len(res.failed_units), 'unit')} failed:")
         for uid, err in res.failed_units[:20]:
             print(f"  {uid}: {err[:200]}")
         if len(res.failed_units) > 20:
             print(f"  ... and {len(res.failed_units) - 20} more (see record.jsonl)")
     n_pts = len(res.failed_points)
     if n_pts:
-        print(f"{n_pts} points failed (NaN in the result, their error in 'error')")
+        print(f"{_n(n_pts, 'point')} failed (NaN in the result, their error in 'error')")
     print(f"result: {res.store / 'study.nc'}")
+
+
+def _n(count: int, word: str) -> str:
+    """``1 unit``, ``2 units``."""
+    return f"{count} {word}{'' if count == 1 else 's'}"
 
 
 def register(app: typer.Typer) -> None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
 
 import typer
 
@@ -68,9 +67,11 @@ def sweep_cmd(
         raise InputError("--out is missing: give the sweep store to write, e.g. --out sweep.nc")
     if not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a sweep store is a NetCDF file ending in .nc")
-    fail_if_exists_as_dir(out)
+    from ..atomic import check_destination, write_or_keep
+
+    check_destination(out, "--out")  # before the computation: a bad one costs nothing
     if csv is not None:
-        fail_if_exists_as_dir(csv)
+        check_destination(csv, "--csv")
     if direction is not None and direction not in DIRECTIONS:
         raise InputError(f"--direction {direction!r} is invalid: it must be up, down or both")
     if workers is not None and workers < 1:
@@ -96,7 +97,7 @@ def sweep_cmd(
         if table:
             if state["branch"] != label:
                 state["branch"] = label
-                _write(bar, f"sweep {label}: {n} speeds")
+                _write(bar, f"sweep {label}: {n} speed{'' if n == 1 else 's'}")
                 _write(bar, HEADER)
             _write(bar, _row(label, summary))
         bar.set_postfix_str(f"{label} {omega * 30 / math.pi:.0f} rpm", refresh=False)
@@ -114,9 +115,14 @@ def sweep_cmd(
 
         if base is not None:
             stop.dataset.attrs["case_base"] = str(base)
-        save_dataset(stop.dataset, out)
-        print(f"rebdyn: interrupted: {stop.done} of {stop.total} points saved to {out} "
-              "(the rest marked 'not run')", file=sys.stderr)
+        try:
+            partial = stop.dataset
+            write_or_keep(lambda p: save_dataset(partial, p), out, "--out")
+            print(f"rebdyn: interrupted: {stop.done} of {stop.total} points saved to {out} "
+                  "(the rest marked 'not run')", file=sys.stderr)
+        except OSError as exc:
+            print(f"rebdyn: interrupted: {stop.done} of {stop.total} points finished; {exc}",
+                  file=sys.stderr)
         raise typer.Exit(130) from None
     finally:
         bar.close()
@@ -124,11 +130,11 @@ def sweep_cmd(
         ds.attrs["case_base"] = str(base)
     from ..io import save_dataset
 
-    save_dataset(ds, out)
+    write_or_keep(lambda p: save_dataset(ds, p), out, "--out")
     if csv:
         from ..sweeps import write_sweep_csv
 
-        write_sweep_csv(ds, csv)
+        write_or_keep(lambda p: write_sweep_csv(ds, p), csv, "--csv")
     summary = sweep_summary(ds)
     summary["result"] = out
     if json_out:
@@ -154,11 +160,6 @@ def _overrides(fx, fy, eccentricity, model, reading, dt, sets) -> list[str]:
     return o + list(sets or [])
 
 
-def fail_if_exists_as_dir(path: str) -> None:
-    if Path(path).is_dir():
-        raise InputError(f"output '{path}' is a folder: give a file name")
-
-
 def _progress_bar(total: int, quiet: bool):
     from tqdm import tqdm
 
@@ -179,7 +180,8 @@ def _write(bar, line: str) -> None:
 def _print_summary(ds, s, out, csv) -> None:
     rpm = ds["speed_rpm"].values
     n_failed = int(ds["failed"].values.sum())
-    print(f"{ds.sizes['speed']} speeds, {rpm[0]:.0f} to {rpm[-1]:.0f} rpm, "
+    n = ds.sizes["speed"]
+    print(f"{n} speed{'' if n == 1 else 's'}, {rpm[0]:.0f} to {rpm[-1]:.0f} rpm, "
           f"{', '.join(str(d) for d in ds['direction'].values)}; "
           f"{n_failed} failed point(s); {s['seconds']:.3g} s")
     if s["jumps"]:

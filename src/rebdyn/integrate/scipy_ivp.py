@@ -34,6 +34,34 @@ def compiled_rhs_function(packed: Packed):
     return f
 
 
+def _counting(method: str):
+    """The SciPy solver class of ``method`` with its steps counted: ``(cls,
+    counts)``, where ``counts["steps"]`` is the accepted steps and, for the
+    explicit Runge-Kutta pairs (RK23, RK45, DOP853: ``n_stages`` evaluations a
+    try, Hairer et al. II.4), ``counts["rejected"]`` the rejected tries."""
+    from scipy.integrate._ivp.ivp import METHODS
+    from scipy.integrate._ivp.rk import RungeKutta
+
+    base = METHODS.get(method)
+    if base is None:
+        raise InputError(f"SciPy method {method!r} is unknown: use one of {', '.join(METHODS)}")
+    counts = {"steps": 0, "rejected": 0 if issubclass(base, RungeKutta) else -1}
+
+    class Counted(base):
+        def _step_impl(self):
+            before = self.nfev
+            ok, msg = super()._step_impl()
+            if ok:
+                counts["steps"] += 1
+            if counts["rejected"] >= 0:
+                tries = (self.nfev - before) // self.n_stages
+                counts["rejected"] += tries - (1 if ok else 0)
+            return ok, msg
+
+    Counted.__name__ = base.__name__
+    return Counted, counts
+
+
 def run_scipy(system: System, packed: Packed, x0: np.ndarray, t_end: float, solver: ScipyIVP,
               save: SaveAt, progress=None) -> Raw:
     """Integrate with ``scipy.integrate.solve_ivp`` and the compiled right-hand side."""
@@ -49,8 +77,9 @@ def run_scipy(system: System, packed: Packed, x0: np.ndarray, t_end: float, solv
 
     escaped.terminal = True
     t0 = time.perf_counter()
+    method, counts = _counting(solver.method)
     try:
-        sol = solve_ivp(f, (0.0, float(t_end)), x0, method=solver.method, t_eval=ts,
+        sol = solve_ivp(f, (0.0, float(t_end)), x0, method=method, t_eval=ts,
                         rtol=solver.rtol, atol=atol, events=escaped)
     except ValueError as exc:
         raise InputError(f"solve_ivp refused the problem: {exc}") from None
@@ -69,6 +98,7 @@ def run_scipy(system: System, packed: Packed, x0: np.ndarray, t_end: float, solv
     if progress is not None:
         progress(t_end, t_end)  # a Python-level solver: no live progress
     return Raw(sol.t, xs, Fb, Fe,
-               stats={"steps": -1, "rejected_steps": -1, "integration_seconds": elapsed,
+               stats={"steps": counts["steps"], "rejected_steps": counts["rejected"],
+                      "integration_seconds": elapsed,
                       "rhs_evaluations": int(sol.nfev)},
                settings={"atol_vector": atol})

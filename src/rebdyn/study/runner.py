@@ -32,8 +32,50 @@ from .planner import StudyPlan, plan_study, task_groups
 from .store import StudyStore
 from .worker import THREAD_ENV, failed_result, run_task
 
-__all__ = ["run_study", "StudyResult", "StudyProgress", "local_cluster", "default_workers",
-           "LOCAL_CONFIG"]
+__all__ = ["run_study", "StudyResult", "StudyProgress", "StudyInterrupted", "local_cluster",
+           "default_workers", "check_scheduler_address", "connect", "LOCAL_CONFIG",
+           "CONNECT_TIMEOUT"]
+
+#: Seconds to wait for an existing scheduler (``scheduler=``) to answer.
+CONNECT_TIMEOUT = 10.0
+
+_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+class StudyInterrupted(KeyboardInterrupt):
+    """A study stopped by the user (Ctrl-C): what its store holds."""
+
+    def __init__(self, store: Path, recorded: int, total: int, computed: int):
+        super().__init__(f"study interrupted: {recorded} of {total} units recorded in '{store}'")
+        self.store, self.recorded, self.total, self.computed = store, recorded, total, computed
+
+
+def check_scheduler_address(address: str, name: str = "scheduler") -> None:
+    """Refuse an address that names no Dask scheduler: ``SCHEME://HOST:PORT``
+    with SCHEME one of tcp, tls, ws, wss, ucx (``HOST:PORT`` means tcp)."""
+    scheme, sep, rest = str(address).partition("://")
+    if not sep:
+        scheme, rest = "tcp", str(address)
+    host, colon, port = rest.rpartition(":")
+    if scheme not in _SCHEMES or not colon or not host or not port.isdigit():
+        raise InputError(f"{name} {address!r} is invalid: give the scheduler's address as "
+                         "tcp://HOST:PORT or tls://HOST:PORT")
+
+
+def connect(address: str, security=None, name: str = "scheduler",
+            timeout: float = CONNECT_TIMEOUT):
+    """A ``distributed.Client`` of the scheduler at ``address``; one that does
+    not answer within ``timeout`` seconds raises :class:`InputError`."""
+    from dask.distributed import Client
+
+    check_scheduler_address(address, name)
+    try:
+        return Client(address, security=security, timeout=f"{timeout}s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"{name} {address!r}: no Dask scheduler answered within {timeout:g} s "
+                         f"({detail}); is it running, and are the address and TLS settings "
+                         "right?") from None
 
 
 @dataclass
@@ -179,6 +221,21 @@ def _close(own: list) -> None:
                 pass
 
 
+def _tell_damaged(db: StudyStore, notice, told: int) -> int:
+    """One line per damaged part of the store from the ``told``-th on; the
+    number told."""
+    for name, why in db.damaged[told:]:
+        line = (f"store '{db.path}': part {name} is damaged ({why}); set aside as "
+                f"{name}.damaged, its units are computed again")
+        if notice is None:
+            import warnings
+
+            warnings.warn(line, stacklevel=3)
+        else:
+            notice(line)
+    return len(db.damaged)
+
+
 def _task_specs(plan: StudyPlan, todo, groups) -> list[dict]:
     """One task a range of :func:`~rebdyn.study.planner.task_groups`."""
     units = [{"id": u.id, "overrides": list(u.overrides), "speeds": list(u.speeds),
@@ -201,6 +258,7 @@ def run_study(
     batch: int | str | None = None,
     retry_failed: bool = False,
     progress: Callable[[StudyProgress], None] | None = None,
+    notice: Callable[[str], None] | None = None,
 ) -> StudyResult:
     """Run (or finish) a study and return the merged dataset.
 
@@ -212,7 +270,9 @@ def run_study(
         The study's folder (default ``<case name>-study``). Re-running on the
         same store skips every recorded unit; a store of another study is refused.
     scheduler : str
-        Address of an existing Dask scheduler (``tcp://`` or ``tls://``).
+        Address of an existing Dask scheduler (``tcp://`` or ``tls://``);
+        one that does not answer within :data:`CONNECT_TIMEOUT` s (10 s) is
+        refused with :class:`InputError`.
     workers : int
         Worker processes of the local cluster (default: one per core);
         0 runs in this process without Dask.
@@ -226,13 +286,28 @@ def run_study(
         Compute again the units recorded as failed.
     progress : callable
         Called with a :class:`StudyProgress` after each finished task.
+    notice : callable
+        Called with one line about the store (a damaged part set aside);
+        default: :func:`warnings.warn`.
+
+    Raises
+    ------
+    StudyInterrupted
+        On Ctrl-C (a ``KeyboardInterrupt``), after closing the cluster: the
+        units finished so far are in the store, a re-run resumes.
     """
+    from ..atomic import check_destination
+
     t_start = time.perf_counter()
+    if scheduler is not None and client is None:
+        check_scheduler_address(scheduler)
     plan = _plan_of(case, base, overrides)
     st = plan.case.study
     path = Path(store) if store is not None else Path(f"{plan.case.case.name}-study")
+    check_destination(path, "store", folder=True)
     db = StudyStore(path, plan)
     finished = db.finished()
+    told = _tell_damaged(db, notice, 0)
     if retry_failed:
         finished = {k: r for k, r in finished.items() if r["status"] != "failed"}
     todo = [u for u in plan.units if u.id not in finished]
@@ -290,7 +365,7 @@ def run_study(
 
             if client is None:
                 if scheduler is not None:
-                    client = Client(scheduler, security=security, timeout="30s")
+                    client = connect(scheduler, security)
                 else:
                     cluster = local_cluster(workers)
                     own.append(cluster)
@@ -327,9 +402,15 @@ def run_study(
                     except Exception:
                         running = 0
                 report(running)
+    except KeyboardInterrupt:
+        _close(own)
+        own.clear()
+        raise StudyInterrupted(path, skipped + counts["done"], len(plan.units),
+                               counts["done"]) from None
     finally:
         _close(own)
     ds = db.merge(save=True)
+    _tell_damaged(db, notice, told)
     failed_points = []
     err = ds["error"].values
     for flat in np.flatnonzero(np.array([bool(e) for e in err.ravel()], dtype=bool)):

@@ -9,12 +9,14 @@ Layout::
                             their status, error and compute time)
     STORE/study.nc          the merged result (written when every unit is recorded)
 
-A unit is finished when a part file holding it exists; the record names the
-part, the status (ok, partial, failed), the error and the compute time. A part
-written just before the client was killed, whose record lines were lost, is
-found by scanning ``parts/`` and recorded again, so nothing finished is ever
-recomputed. A store made by a different study (another hash of the resolved
-case and study) is refused.
+A unit is finished when a readable part file holding it exists; the record
+names the part, the status (ok, partial, failed), the error and the compute
+time. A part written just before the client was killed, whose record lines
+were lost, is found by scanning ``parts/`` and recorded again, so nothing
+finished is ever recomputed. A part that cannot be read (damaged on the disk,
+cut by a copy) is renamed ``*.npz.damaged``, named in :attr:`StudyStore.damaged`
+and its units are computed again. A store made by a different study (another
+hash of the resolved case and study) is refused.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..atomic import atomic_path, atomic_write_text
+from ..atomic import OutputError, atomic_path, atomic_write_text
 from ..errors import InputError
 from ..io import save_dataset
 from .planner import STORE_FORMAT, StudyPlan
@@ -45,9 +47,26 @@ _LONG = {"pp_uy": "peak-to-peak uy", "pp_ux": "peak-to-peak ux", "mean_uy": "mea
          "unit_error": "error of the unit of work"}
 
 
+_PART_KEYS = ("unit", "status", "unit_error", "speed", "kind", "error")
+
+
 def _load_part(path) -> dict:
     with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
+        data = {k: z[k] for k in z.files}
+    missing = [k for k in _PART_KEYS if k not in data]
+    if missing:
+        raise ValueError(f"it lacks {', '.join(missing)}")
+    return data
+
+
+def _key_units(case, key: str) -> str | None:
+    """The SI unit of a study key when it is a quantity of the case schema."""
+    from ..units import DIMENSIONS
+
+    section, _, name = key.partition(".")
+    sec = getattr(case, section, None)
+    dim = getattr(sec, "quantities", {}).get(name) if sec is not None else None
+    return (DIMENSIONS.get(dim) or None) if dim else None
 
 
 class StudyStore:
@@ -61,6 +80,10 @@ class StudyStore:
         #: the parts this process wrote, as written (the merge reads them from
         #: here instead of from the disk)
         self._written: dict[str, dict] = {}
+        #: parts read from the disk, checked once (name -> arrays)
+        self._read: dict[str, dict] = {}
+        #: parts found unreadable: (file name, why); renamed *.damaged
+        self.damaged: list[tuple[str, str]] = []
         meta_path = self.path / "study.json"
         if meta_path.is_file():
             try:
@@ -100,12 +123,34 @@ class StudyStore:
                 continue
         return out
 
+    def _part(self, name: str) -> dict | None:
+        """A part's arrays, or None when it is missing or damaged (then it is
+        renamed ``NAME.damaged`` and listed in :attr:`damaged`)."""
+        if name in self._written:
+            return self._written[name]
+        if name in self._read:
+            return self._read[name]
+        path = self.path / "parts" / name
+        if not path.is_file():
+            return None
+        try:
+            data = _load_part(path)
+        except Exception as exc:  # BadZipFile, truncated, not a part
+            why = f"{type(exc).__name__}: {exc}"
+            self.damaged.append((name, why))
+            with contextlib.suppress(OSError):
+                path.replace(path.with_name(name + ".damaged"))
+            return None
+        self._read[name] = data
+        return data
+
     def finished(self) -> dict[str, dict]:
-        """unit id -> its record entry, for every unit held by a part file."""
+        """unit id -> its record entry, for every unit held by a readable part
+        file (a damaged one is set aside: its units are not finished)."""
         known: dict[str, dict] = {}
         recorded = set()
         for rec in self._record_lines():
-            if not (self.path / "parts" / rec["part"]).is_file():
+            if self._part(rec["part"]) is None:
                 continue
             recorded.add(rec["part"])
             for u in rec["units"]:  # in record order: a unit computed again wins
@@ -114,9 +159,8 @@ class StudyStore:
         for part in sorted((self.path / "parts").glob("*.npz")):
             if part.name in recorded:
                 continue
-            try:
-                ds = _load_part(part)
-            except Exception:  # pragma: no cover - parts are written atomically
+            ds = self._part(part.name)
+            if ds is None:
                 continue
             units = [{"unit": str(uid), "status": str(st), "error": str(err)[:500],
                       "seconds": None}
@@ -194,7 +238,9 @@ class StudyStore:
         seen: set[str] = set()
         records = self.finished()
         for part in sorted({r["part"] for r in records.values()}):
-            ds = self._written.get(part) or _load_part(self.path / "parts" / part)
+            ds = self._part(part)
+            if ds is None:  # damaged since finished() read it: its units stay missing
+                continue
             for i, uid in enumerate(ds["unit"]):
                 uid = str(uid)
                 mine = records.get(uid, {}).get("part") == part
@@ -238,8 +284,12 @@ class StudyStore:
         for k in plan.keys:
             vals = plan.coords[k]
             dtype = float if all(isinstance(x, float | int) for x in vals) else object
+            attrs = {"long_name": f"study setting {k}"}
+            unit = _key_units(plan.case, k) if dtype is float else None
+            if unit:  # the values are in SI (see rebdyn.study.planner)
+                attrs["units"] = unit
             coords[k] = ("point", np.array(vals if dtype is float else [str(x) for x in vals],
-                                           dtype=dtype), {"long_name": f"study setting {k}"})
+                                           dtype=dtype), attrs)
         out = xr.Dataset(data, coords=coords)
         n_units = len(plan.units)
         out.attrs.update({
@@ -256,5 +306,9 @@ class StudyStore:
         if plan.base is not None:
             out.attrs["case_base"] = str(plan.base)
         if save and len(seen) == n_units:
-            save_dataset(out, self.result_path)
+            try:
+                save_dataset(out, self.result_path)
+            except OSError as exc:
+                raise OutputError(f"{exc}; every unit is kept in '{self.path / 'parts'}': "
+                                  "run the study again on this store to merge them") from None
         return out
