@@ -6,8 +6,8 @@ to a store that a re-run resumes (docs/studies.md).
 """
 
 from .planner import StudyPlan, Unit, plan_study, study_hash
-from .runner import StudyProgress, StudyResult, local_cluster, run_study
+from .runner import StudyInterrupted, StudyProgress, StudyResult, local_cluster, run_study
 from .store import StudyStore
 
 __all__ = ["StudyPlan", "Unit", "plan_study", "study_hash", "StudyProgress", "StudyResult",
-           "local_cluster", "run_study", "StudyStore"]
+           "StudyInterrupted", "local_cluster", "run_study", "StudyStore"]

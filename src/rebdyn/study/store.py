@@ -47,7 +47,7 @@ _LONG = {"pp_uy": "peak-to-peak uy", "pp_ux": "peak-to-peak ux", "mean_uy": "mea
          "unit_error": "error of the unit of work"}
 
 
-_PART_KEYS = ("unit", "status", "unit_error", "speed", "kind", "error")
+_PART_KEYS = ("unit", "status", "unit_error", "speed", "kind", "error", *VARIABLES)
 
 
 def _load_part(path) -> dict:
