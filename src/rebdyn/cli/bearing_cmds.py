@@ -85,6 +85,10 @@ def bearing_cmd(
     from ..bearings import build_model, static_analysis
 
     _refuse_table_spec(spec)
+    if plot:
+        from ..atomic import check_destination
+
+        check_destination(plot, "--plot")
     b = resolve_bearing(spec, clearance)
     W = load_vector(fx, fy, fz, mx, my)
     if plot and not np.any(W):
