@@ -95,7 +95,8 @@ def simulate(
         ``planar`` integrates ux, uy only (valid with loads in x, y only);
         ``auto`` picks planar whenever it is valid.
     bound_factor : float
-        Stop when a displacement exceeds this many clearances.
+        Stop when a displacement exceeds this many deflection scales
+        ``max(|Gr|, D / 2000)`` (``docs/bearing-model.md``).
     progress : callable, optional
         ``progress(t_done, t_end)`` a few times a second during the compiled
         RK4, Dormand-Prince and DOP853 loops (they release the GIL and run in a

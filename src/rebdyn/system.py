@@ -26,7 +26,7 @@ import numpy as np
 
 from . import equations as eq
 from .bearings.model import BearingModel
-from .bearings.quasi_static import static_equilibrium
+from .bearings.quasi_static import deflection_scale, static_equilibrium
 from .bearings.stiffness import cycle_average
 from .errors import InputError
 from .forces import FM_AFFINE, FM_TV, force_model
@@ -239,14 +239,17 @@ class Packed(NamedTuple):
 
 
 def state_bounds(system: System, factor: float) -> np.ndarray:
-    """|u_d| bounds: ``factor`` x clearance (translations), divided by half the
-    effective roller length for the tilts."""
+    """|u_d| bounds: ``factor`` x the deflection scale ``L`` (translations), and
+    ``L`` divided by half the effective roller length (or the width) for the tilts.
+
+    ``L = max(|Gr|, D / 2000)`` (:func:`rebdyn.bearings.quasi_static.deflection_scale`):
+    the clearance magnitude, but never less than D / 2000 (D the element
+    diameter), so that the bound does not vanish at zero clearance and is the
+    same at 0 and at 1e-12 m; a table uses its deflection range.
+    """
     b = system.bearing.bearing
-    clearance = float(getattr(b, "clearance", 0.0) or 0.0)
-    if clearance <= 0.0:
-        clearance = 2.0 * float(system.bearing.fpar[0])
+    c = factor * deflection_scale(system.bearing)
     length = float(getattr(b, "effective_length", 0.0) or getattr(b, "width", 0.0) or 0.01)
-    c = factor * clearance
     return np.array([c, c, c, c / (0.5 * length), c / (0.5 * length)])
 
 

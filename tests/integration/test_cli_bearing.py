@@ -77,13 +77,17 @@ def test_bearing_file_spec(tmp_path):
     "args,fragment",
     [
         (("bearing", "NU999X"), "not in the catalogue"),
-        (("bearing", "NU306ECJ", "--clearance", "-5 um"), "clearance"),
+        (("bearing", "NU306ECJ", "--clearance", "-500 um"), "clearance"),
         (("bearing", "NU306ECJ", "--fy", "3 m"), "expected a force"),
         (("bearing", "NU306ECJ", "--fy", "lots"), "--fy"),
         (("bearing", "NU306ECJ", "--fz", "1 kN"), "carries no load in uz"),
         (("bearing", "NU306ECJ", "--speed", "3 kN"), "expected an angular velocity"),
         (("bearing", "NU306ECJ", "--fy", "1 kN", "--plot", "x.gif"), "suffix"),
         (("bearing", "missing-file.toml"), "does not exist"),
+        # issue 19: a thrust against an angular-contact bearing was a ValueError traceback
+        (("bearing", "7205 B", "--fz", "-2 kN", "--fy", "1 kN"), "carries axial load only"),
+        # issue 19 item 4: a single angular-contact bearing under a radial load alone
+        (("bearing", "7205 B", "--fy", "1 kN"), "no unique position"),
     ],
 )
 def test_bearing_bad_input(tmp_path, args, fragment):

@@ -9,9 +9,11 @@ from .quasi_static import no_load_deflection, static_equilibrium
 from .stiffness import (
     cycle_average,
     load_deflection_curve,
+    load_line_stiffness,
     mean_stiffness,
     static_analysis,
     stribeck_number,
+    unloading_deflection,
 )
 from .tables import load_table
 
@@ -33,6 +35,8 @@ __all__ = [
     "cycle_average",
     "load_deflection_curve",
     "mean_stiffness",
+    "load_line_stiffness",
+    "unloading_deflection",
     "static_analysis",
     "stribeck_number",
     "load_table",

@@ -26,7 +26,7 @@ import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Literal
 
-from .geometry import MIN_ELEMENTS, Material, _positive, _require
+from .geometry import MIN_ELEMENTS, Material, _positive, _require, check_clearance
 
 __all__ = [
     "DeepGrooveBallBearing",
@@ -197,8 +197,10 @@ class DeepGrooveBallBearing(_BallGeometry):
     pitch_diameter : float
         Pitch diameter dm, m.
     clearance : float
-        Diametral internal clearance Gr >= 0, m (catalogue "radial internal
+        Diametral internal clearance Gr, m (catalogue "radial internal
         clearance"); it sets the free contact angle and the axial play.
+        Negative: an interference (a radial preload), every ball loaded at
+        u = 0 with a contact angle 0; at least -1 % of D.
     inner_groove_curvature, outer_groove_curvature : float
         Groove curvature ratios fi = ri / D, fo = ro / D, each > 0.5.
     contact_model : {"exact", "hamrock-brewe"}
@@ -231,13 +233,7 @@ class DeepGrooveBallBearing(_BallGeometry):
 
     def __post_init__(self) -> None:
         self._validate_common()
-        _require(
-            isinstance(self.clearance, int | float) and math.isfinite(self.clearance)
-            and self.clearance >= 0.0,
-            "clearance",
-            self.clearance,
-            "the diametral clearance must be >= 0 (preloaded, negative clearance is not supported)",
-        )
+        check_clearance(self.clearance, self.element_diameter)
         limit = 2.0 * self.groove_distance
         _require(
             self.clearance < limit,
@@ -249,7 +245,10 @@ class DeepGrooveBallBearing(_BallGeometry):
 
     @property
     def contact_angle(self) -> float:
-        """Free contact angle alpha0 = acos(1 - Gr / (2 A)), rad (Harris & Kotzalas, ch. 2)."""
+        """Free contact angle alpha0 = acos(1 - Gr / (2 A)), rad (Harris & Kotzalas, ch. 2);
+        0 for a preloaded bearing (Gr <= 0: the balls are pressed radially)."""
+        if self.clearance <= 0.0:
+            return 0.0
         return math.acos(1.0 - self.clearance / (2.0 * self.groove_distance))
 
     @property

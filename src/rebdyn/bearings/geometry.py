@@ -25,12 +25,18 @@ __all__ = [
     "CylindricalRollerBearing",
     "RACEWAY_TOLERANCE",
     "MIN_ELEMENTS",
+    "MAX_PRELOAD_FRACTION",
+    "check_clearance",
 ]
 
 #: Raceway diameters must match ``dm -/+ D`` within this fraction of D.
 RACEWAY_TOLERANCE = 0.02
 #: Fewest rolling elements accepted.
 MIN_ELEMENTS = 3
+#: Deepest interference (negative diametral clearance, a preload) accepted, as
+#: a fraction of the element diameter: beyond it the contacts would be far
+#: outside the elastic range the load laws describe.
+MAX_PRELOAD_FRACTION = 0.01
 #: Reference reduced modulus of ISO/TS 16281's steel constant, Pa.
 E_REDUCED_STEEL = 210e9 / (1.0 - 0.3**2)
 
@@ -46,6 +52,22 @@ def _positive(name: str, value: float) -> None:
         name,
         value,
         "it must be a positive finite number",
+    )
+
+
+def check_clearance(clearance, element_diameter: float) -> None:
+    """Diametral clearance rule shared by the bearing types: a finite number,
+    not below ``-MAX_PRELOAD_FRACTION * D`` (negative: an interference, i.e. a
+    radial preload; every element is then loaded at u = 0)."""
+    limit = -MAX_PRELOAD_FRACTION * element_diameter
+    _require(
+        isinstance(clearance, int | float) and not isinstance(clearance, bool)
+        and math.isfinite(clearance) and clearance >= limit,
+        "clearance",
+        clearance,
+        f"the diametral clearance must be a finite number >= {limit:.6g} m "
+        f"(a negative value is a preload; at most {MAX_PRELOAD_FRACTION:.0%} of the "
+        "element diameter)",
     )
 
 
@@ -147,8 +169,9 @@ class CylindricalRollerBearing:
     pitch_diameter : float
         Pitch diameter dm, m.
     clearance : float
-        Diametral internal clearance Gr >= 0, m (the catalogue "radial internal
-        clearance"; the radial play is Gr/2).
+        Diametral internal clearance Gr, m (the catalogue "radial internal
+        clearance"; the radial play is Gr/2). Negative: an interference (a
+        radial preload), every roller loaded at u = 0; at least -1 % of D.
     contact_model : {"iso16281", "palmgren"}
         Line-contact law: ISO/TS 16281 slice constant or Palmgren.
     slices : int
@@ -191,13 +214,7 @@ class CylindricalRollerBearing:
         )
         for name in ("element_diameter", "element_length", "effective_length", "pitch_diameter"):
             _positive(name, getattr(self, name))
-        _require(
-            isinstance(self.clearance, int | float) and math.isfinite(self.clearance)
-            and self.clearance >= 0.0,
-            "clearance",
-            self.clearance,
-            "the diametral clearance must be >= 0 (preloaded, negative clearance is not supported)",
-        )
+        check_clearance(self.clearance, self.element_diameter)
         _require(
             self.effective_length <= self.element_length * (1 + 1e-12),
             "effective_length",

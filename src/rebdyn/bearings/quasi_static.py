@@ -12,7 +12,13 @@ from ..errors import ComputationError, InputError
 from . import kernels as kn
 from .model import DOF_NAMES, BearingModel
 
-__all__ = ["static_equilibrium", "no_load_deflection", "residual_scale", "LOAD_NAMES"]
+__all__ = [
+    "static_equilibrium",
+    "no_load_deflection",
+    "residual_scale",
+    "deflection_scale",
+    "LOAD_NAMES",
+]
 
 LOAD_NAMES = ("Wx", "Wy", "Wz", "Mx", "My")
 #: Largest displacement (or tilt times the bearing length) the equilibrium search
@@ -24,6 +30,44 @@ def residual_scale(model: BearingModel) -> float:
     """Length that converts moments to forces in residual norms, m."""
     b = model.bearing
     return float(getattr(b, "effective_length", None) or getattr(b, "pitch_diameter", 0.05))
+
+
+def deflection_scale(model: BearingModel) -> float:
+    """A length of the bearing's deflections that does not vanish, m.
+
+    ``max(|Gr|, D / 2000)`` for a bearing geometry (``Gr`` the diametral
+    clearance, negative under preload; ``D`` the element diameter: D / 2000 is
+    the order of an element's elastic approach under a moderate load, ~1 kN
+    per roller of the NU306 ECJ); for a load table the larger of its diametral
+    zero region ``2 r_zero`` and its last deflection. Used for the default
+    state bound of the dynamics (``docs/bearing-model.md``) and as the
+    rounding floor of the equilibrium residual.
+    """
+    b = model.bearing
+    diameter = getattr(b, "element_diameter", None)
+    if diameter is not None:
+        return max(abs(float(b.clearance)), float(diameter) / 2000.0)
+    last = float(getattr(b, "max_deflection", 0.0) or 0.0)
+    r_zero = float(model.fpar[1]) if model.kind == kn.KIND_TABLE else 0.0
+    return max(2.0 * r_zero, last, 1e-6)
+
+
+def _rounding_length(model: BearingModel) -> float:
+    """Length the contact deflections are formed against, m: ``|Gr|/2`` of a
+    roller bearing (``delta = u . e - Gr/2``), the groove distance ``A`` of a
+    ball bearing (``delta = |I| - A``), 0 for a table (``r = |u|``)."""
+    if model.kind == kn.KIND_ROLLER:
+        return abs(float(model.fpar[kn.FP_HALF_GAP]))
+    if model.kind == kn.KIND_BALL:
+        return float(model.fpar[0])
+    return 0.0
+
+
+def _thrust_sign(model: BearingModel) -> int:
+    """+1 / -1: the one axial direction an angular-contact bearing carries; 0: both."""
+    if model.kind != kn.KIND_BALL:
+        return 0
+    return int(getattr(model.bearing, "thrust_direction", 0))
 
 
 def _check_load(model: BearingModel, W) -> np.ndarray:
@@ -41,6 +85,21 @@ def _check_load(model: BearingModel, W) -> np.ndarray:
                 f"({getattr(model.bearing, 'designation', 'table')}) carries no load in "
                 f"{DOF_NAMES[d]}; support that direction elsewhere"
             )
+    sgn = _thrust_sign(model)
+    if sgn and np.any(W) and not sgn * W[2] > 0.0:
+        name = getattr(model.bearing, "designation", "angular-contact")
+        side = "+z" if sgn > 0 else "-z"
+        if W[2] != 0.0:
+            rule = (f"the angular-contact bearing {name} (thrust_direction = {sgn:+d}) carries "
+                    f"axial load only towards {side}; turn it round (thrust_direction = "
+                    f"{-sgn:+d}) or carry this thrust elsewhere")
+        else:
+            rule = (f"a single angular-contact bearing ({name}) has no unique position without "
+                    f"an axial load towards {side}: under a radial load or a moment alone its "
+                    "balls run to the relieved shoulder and the shaft is free to move axially "
+                    "and to tilt; give the axial preload force as Wz (--fz, loads.fz) or "
+                    "mount a located pair")
+        raise InputError(f"Wz = {float(W[2])!r} is invalid: {rule}")
     return W
 
 
@@ -140,11 +199,14 @@ def static_equilibrium(
     weights = np.array([1.0, 1.0, 1.0, 1.0 / scale, 1.0 / scale])
     load_norm = float(np.linalg.norm(W * weights))
     if load_norm == 0.0:
-        # no load: the centre of the clearance, unless the elements wedge
-        # between the rings (reaction at u = 0), then balance that instead
-        W0 = model.reaction(np.zeros(5), phi)
+        # no load: the centre of the clearance (or, under preload, the
+        # symmetric position, where the element loads cancel up to rounding),
+        # unless the elements wedge between the rings (reaction at u = 0),
+        # then balance that instead
+        W0, _, q0, _ = model._eval(np.zeros(5), phi, False)
         W0[~active] = 0.0
-        if not np.any(W0):
+        q_sum = float(np.sum(np.abs(np.nan_to_num(q0))))
+        if float(np.linalg.norm(W0 * weights)) <= 1e-10 * q_sum or not np.any(W0):
             return np.zeros(5)
         load_norm = float(np.linalg.norm(W0 * weights))
     if u_start is None:
@@ -161,10 +223,25 @@ def static_equilibrium(
 
     # scaled coordinates y = S u (tilts times a length): K_y = S^-1 K S^-1
     S = 1.0 / weights[idx]
+
+    offset = _rounding_length(model)
+
+    def tolerance(K, u, rel, ulps):
+        # relative to the load, or, for a load so light that this is below the
+        # rounding of the reaction itself, a few ulps of the force the current
+        # stiffness gives over the lengths the contact deflections are formed
+        # from (|u| and the clearance or groove offset): a scale that does not
+        # vanish with the load (a light load on a bearing with clearance sits
+        # at |u| ~ Gr/2, where the reaction is rounded at ~ eps k Gr/2)
+        Ky = np.abs(np.diag(K)[idx]) / (S * S)
+        kmax = float(np.max(Ky)) if Ky.size else 0.0
+        floor = kmax * (float(np.linalg.norm(u[idx] * S)) + offset)
+        return max(rel * load_norm, ulps * np.finfo(float).eps * floor)
+
     r, K = res(u)
     rn = float(np.linalg.norm(r * weights))
     for _ in range(max_iter):
-        if rn <= rtol * load_norm:
+        if rn <= tolerance(K, u, rtol, 64.0):
             return u
         Ky = K[np.ix_(idx, idx)] / np.outer(S, S)
         ry = r[idx] / S
@@ -176,26 +253,66 @@ def static_equilibrium(
         rt, Kt = res(trial)
         rtn = float(np.linalg.norm(rt * weights))
         if rtn >= rn:
-            # exact line search on the convex potential along d
-            def slope(s, u=u, d=d):
-                return -float(res(u + s * d)[0] @ d)
-
-            hi = 1.0
-            while slope(hi) < 0.0 and hi < 1e12:
-                hi *= 4.0
-            s = brentq(slope, 0.0, hi, xtol=1e-300, rtol=4 * np.finfo(float).eps, maxiter=400)
-            trial = u + s * d
-            rt, Kt = res(trial)
-            rtn = float(np.linalg.norm(rt * weights))
-            if rtn >= rn and np.allclose(trial, u, rtol=1e-15, atol=1e-300):
+            trial, rt, Kt, rtn = _fallback_step(res, weights, u, d, rn)
+            if trial is None:
                 break
         u, r, K, rn = trial, rt, Kt, rtn
-    if rn <= max(rtol, 1e-10) * load_norm:
+    if rn <= tolerance(K, u, max(rtol, 1e-10), 1024.0):
         return u
     raise ComputationError(
-        f"static equilibrium did not converge at cage angle {phi!r} rad under load {W.tolist()}: "
-        f"residual {rn:.3g} of {load_norm:.3g}"
+        f"static equilibrium did not converge at cage angle {float(phi)!r} rad under load "
+        f"{W.tolist()}: residual {rn:.3g} of {load_norm:.3g}{_table_hint(model, u)}"
     )
+
+
+def _fallback_step(res, weights, u, d, rn):
+    """Step along ``d`` when the full Newton step does not lower the residual.
+
+    An exact line search for the minimum of the potential along ``d`` (the
+    root of the monotone directional derivative ``-(W - Wb(u + s d)) . d``)
+    when that root is bracketed; otherwise (a table whose interpolated
+    reaction is not exactly the gradient of a potential, so that ``d`` need
+    not be a descent direction) halving steps on the residual norm. Returns
+    ``(u, r, K, |r|)`` or four ``None`` when no step moves ``u``.
+    """
+
+    def slope(s):
+        return -float(res(u + s * d)[0] @ d)
+
+    s = None
+    if slope(0.0) < 0.0:
+        hi = 1.0
+        while slope(hi) < 0.0 and hi < 1e12:
+            hi *= 4.0
+        if slope(hi) >= 0.0:
+            s = brentq(slope, 0.0, hi, xtol=1e-300, rtol=4 * np.finfo(float).eps, maxiter=400)
+    if s is not None:
+        trial = u + s * d
+        rt, Kt = res(trial)
+        rtn = float(np.linalg.norm(rt * weights))
+        if not (rtn >= rn and np.allclose(trial, u, rtol=1e-15, atol=1e-300)):
+            return trial, rt, Kt, rtn
+    step = 0.5
+    for _ in range(60):
+        trial = u + step * d
+        rt, Kt = res(trial)
+        rtn = float(np.linalg.norm(rt * weights))
+        if rtn < rn:
+            return trial, rt, Kt, rtn
+        step *= 0.5
+    return None, None, None, None
+
+
+def _table_hint(model: BearingModel, u) -> str:
+    """For a load table: where the equilibrium search went relative to its range."""
+    last = getattr(model.bearing, "max_deflection", None)
+    if last is None:
+        return ""
+    r = float(np.hypot(u[0], u[1]))
+    where = "beyond" if r > last else "within"
+    return (f"; the search reached r = {r * 1e6:.4g} um, {where} the table's deflections "
+            f"0 .. {last * 1e6:.4g} um (linear extrapolation beyond): extend the table to "
+            "cover the deflection under this load")
 
 
 def no_load_deflection(model: BearingModel, phi: float = 0.0, sign=1.0) -> np.ndarray:

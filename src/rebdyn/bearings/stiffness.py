@@ -8,12 +8,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels as kn
 from .model import BearingModel
 from .quasi_static import no_load_deflection, static_equilibrium
 
 __all__ = [
     "StaticResult",
+    "LoadLine",
     "mean_stiffness",
+    "load_line_stiffness",
+    "unloading_deflection",
     "static_analysis",
     "cycle_average",
     "load_deflection_curve",
@@ -38,6 +42,127 @@ def mean_stiffness(W, u, u0) -> np.ndarray:
     return k
 
 
+def _first_contact(model: BearingModel, e, phi) -> float:
+    return float(kn.first_contact(model.kind, model.ipar, model.fpar,
+                                  np.ascontiguousarray(e, dtype=np.float64), float(phi),
+                                  model.elements))
+
+
+def unloading_deflection(model: BearingModel, e, phi: float = 0.0) -> float:
+    """Preloaded bearing: the displacement ``t`` along the unit direction ``e``
+    (5,) at which the first element leaves contact, m (rad for a tilt).
+
+    Under preload (negative clearance) every element is loaded at ``u = 0``;
+    moving the shaft by ``t e`` unloads the elements on the far side one by
+    one, and up to the first of them the stiffness is nearly constant. Found
+    by bisection on the number of loaded elements to adjacent doubles. NaN
+    when not every element is loaded at ``u = 0`` (a bearing with clearance),
+    ``inf`` when none leaves contact by 1 m.
+    """
+    e = np.asarray(e, dtype=float)
+    Z = model.elements
+    if model.loaded_elements(np.zeros(5), phi) < Z:
+        return math.nan
+
+    def all_loaded(t):
+        return model.loaded_elements(t * e, phi) == Z
+
+    lo, hi = 0.0, 1e-9
+    while all_loaded(hi):
+        lo, hi = hi, 2.0 * hi
+        if hi > 1.0:
+            return math.inf
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        if all_loaded(mid):
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+@dataclass(frozen=True)
+class LoadLine:
+    """The secant (mean) stiffness along the load line, Eq. 7 generalised.
+
+    For the force part ``F = (Wx, Wy, Wz)`` of the load, with ``e = F / |F|``:
+    ``deflection = u . e`` (the displacement projected on the load line),
+    ``no_load_deflection`` the displacement along ``e`` at which the first
+    element touches (Eq. 8 along ``e``; 0 under preload) and
+    ``stiffness = |F| / (deflection - no_load_deflection)``. The same for the
+    moment part ``M = (Mx, My)`` and the tilt ``(thx, thy)``; under a force
+    and a moment together the moment's secant runs from the tilt under the
+    force alone (``no_load_tilt`` is then that tilt). NaN where that part of
+    the load is zero; ``unloading`` (preload only) is the displacement
+    along ``e`` at which the first element leaves contact.
+    """
+
+    force: float
+    direction: np.ndarray
+    deflection: float
+    no_load_deflection: float
+    stiffness: float
+    unloading: float
+    moment: float
+    tilt_direction: np.ndarray
+    tilt: float
+    no_load_tilt: float
+    tilt_stiffness: float
+
+    def to_dict(self) -> dict:
+        def f(x):
+            x = float(x)
+            return x if math.isfinite(x) else None
+
+        return {
+            "force": f(self.force),
+            "direction": [float(x) for x in self.direction],
+            "deflection": f(self.deflection),
+            "no_load_deflection": f(self.no_load_deflection),
+            "stiffness": f(self.stiffness),
+            "unloading_deflection": f(self.unloading),
+            "moment": f(self.moment),
+            "tilt_direction": [float(x) for x in self.tilt_direction],
+            "tilt": f(self.tilt),
+            "no_load_tilt": f(self.no_load_tilt),
+            "tilt_stiffness": f(self.tilt_stiffness),
+        }
+
+
+def _line_part(model, W, u, phi, sl):
+    nan = math.nan
+    e = np.zeros(5)
+    part = np.asarray(W, dtype=float)[sl]
+    size = float(np.linalg.norm(part))
+    if size == 0.0:
+        return size, e[sl].copy(), nan, nan, nan, e
+    e[sl] = part / size
+    s = float(np.asarray(u, dtype=float) @ e)
+    s0 = _first_contact(model, e, phi)
+    k = size / (s - s0) if math.isfinite(s0) and s > s0 else nan
+    return size, e[sl].copy(), s, s0, k, e
+
+
+def load_line_stiffness(model: BearingModel, W, u, phi: float = 0.0) -> LoadLine:
+    """Secant stiffness along the load line at the equilibrium ``u`` under ``W``
+    (see :class:`LoadLine`). For a load along an axis it equals Eq. 7's
+    ``k_d = W_d / (u_d - u0_d)``; for a load off the axes it is the same
+    quantity along the load, where the per-axis ratios mean nothing."""
+    F, e, s, s0, k, e5 = _line_part(model, W, u, phi, slice(0, 3))
+    un = unloading_deflection(model, e5, phi) if F > 0 else math.nan
+    M, et, t, t0, kt, e5t = _line_part(model, W, u, phi, slice(3, 5))
+    if F > 0 and M > 0:
+        # the force has closed the clearance already: the secant of the moment
+        # runs from the tilt under the force alone, not from the no-load tilt
+        Wf = np.array(W, dtype=float)
+        Wf[3:] = 0.0
+        t0 = float(static_equilibrium(model, Wf, phi) @ e5t)
+        kt = M / (t - t0) if t > t0 else math.nan
+    return LoadLine(F, e, s, s0, k, un, M, et, t, t0, kt)
+
+
 def stribeck_number(model: BearingModel, W, u, phi) -> float:
     """Stribeck number ``Z Qmax / Fr`` (Fr the radial load magnitude)."""
     Fr = math.hypot(W[0], W[1])
@@ -48,7 +173,13 @@ def stribeck_number(model: BearingModel, W, u, phi) -> float:
 
 @dataclass(frozen=True)
 class StaticResult:
-    """Quasi-static results at one load and cage angle (SI)."""
+    """Quasi-static results at one load and cage angle (SI).
+
+    ``mean_stiffness`` is Eq. 7 per axis, ``W_d / (u_d - u0_d)``: meaningful
+    for a load along one axis, NaN for the force (moment) axes when the force
+    (moment) has more than one component; ``load_line`` holds the secant
+    stiffness along the load line, valid for any load direction.
+    """
 
     load: np.ndarray
     cage_angle: float
@@ -60,6 +191,7 @@ class StaticResult:
     outer_element_loads: np.ndarray
     loaded_elements: int
     stribeck_number: float
+    load_line: LoadLine | None = None
 
     def to_dict(self) -> dict:
         def clean(a):
@@ -79,6 +211,7 @@ class StaticResult:
             "loaded_elements": int(self.loaded_elements),
             "stribeck_number": None if not np.isfinite(self.stribeck_number)
             else float(self.stribeck_number),
+            "load_line": None if self.load_line is None else self.load_line.to_dict(),
         }
 
 
@@ -90,17 +223,27 @@ def static_analysis(model: BearingModel, W, phi: float = 0.0) -> StaticResult:
     sign = np.where(u == 0, np.where(W < 0, -1.0, 1.0), sign)
     u0 = no_load_deflection(model, phi, sign)
     _, K = model.reaction_and_jacobian(u, phi)
+    k_axes = mean_stiffness(W, u, u0)
+    # Eq. 7 per axis has a meaning only for a load along that axis: where the
+    # force (or the moment) has more than one component, those entries are NaN
+    # and the load-line values replace them
+    for sl in (slice(0, 3), slice(3, 5)):
+        if np.count_nonzero(W[sl]) > 1:
+            k_axes[sl] = np.nan
+    if np.any(W[:3]) and np.any(W[3:]):
+        k_axes[3:] = np.nan  # the tilt's no-load reference is not the centre then
     return StaticResult(
         load=W,
         cage_angle=float(phi),
         displacement=u,
         no_load_deflection=u0,
-        mean_stiffness=mean_stiffness(W, u, u0),
+        mean_stiffness=k_axes,
         alternating_stiffness=K,
         element_loads=model.element_loads(u, phi),
         outer_element_loads=model.outer_element_loads(u, phi),
         loaded_elements=model.loaded_elements(u, phi),
         stribeck_number=stribeck_number(model, W, u, phi),
+        load_line=load_line_stiffness(model, W, u, phi),
     )
 
 

@@ -132,16 +132,44 @@ def _print_table(b, model, res, omega):
         load_unit = "N" if d < 3 else "N m"
         k_unit = "N/um" if d < 3 else "N m/urad"
         u0 = res.no_load_deflection[d]
+        k_mean = res.mean_stiffness[d]
+        k_text = f"{k_mean / 1e6:>9.4g}" if np.isfinite(k_mean) else f"{'-':>9}"
         print(
             f"{names[d]:<9}{res.load[d]:>9.4g} {load_unit:<3}"
             f"{res.displacement[d] * 1e6:>11.4g} {units[d]:<4}"
             f"{(u0 * 1e6 if np.isfinite(u0) else float('inf')):>8.4g} {units[d]:<4}"
-            f"{res.mean_stiffness[d] / 1e6:>9.4g} {k_unit:<4}"
+            f"{k_text} {k_unit:<4}"
             f"{res.alternating_stiffness[d, d] / 1e6:>9.4g} {k_unit}"
         )
+    _print_load_line(res)
     print(f"loaded elements {res.loaded_elements} of {b.elements}; "
           f"Stribeck number {res.stribeck_number:.3f}")
     print("element loads / N: " + " ".join(f"{q:.0f}" for q in res.element_loads))
+
+
+def _print_load_line(res):
+    """The secant stiffness along the load line (docs/bearing-model.md)."""
+    line = res.load_line
+    if line is None:
+        return
+    if np.isnan(res.mean_stiffness).any():
+        print("mean k per axis: '-' where the load is off the axes or combines a force and "
+              "a moment (Eq. 7 per axis has no meaning there); along the load line:")
+    if line.force > 0:
+        e = ", ".join(f"{x:.4g}" for x in line.direction)
+        k = f"{line.stiffness / 1e6:.4g} N/um" if np.isfinite(line.stiffness) else "-"
+        text = (f"load line ({e}): force {line.force:.4g} N, deflection "
+                f"{line.deflection * 1e6:.4g} um, u0 {line.no_load_deflection * 1e6:.4g} um, "
+                f"mean k {k}")
+        if np.isfinite(line.unloading):
+            text += f"; preloaded: first element leaves contact at {line.unloading * 1e6:.4g} um"
+        print(text)
+    if line.moment > 0:
+        e = ", ".join(f"{x:.4g}" for x in line.tilt_direction)
+        k = f"{line.tilt_stiffness / 1e6:.4g} N m/urad" if np.isfinite(line.tilt_stiffness) \
+            else "-"
+        print(f"moment line ({e}): moment {line.moment:.4g} N m, tilt {line.tilt * 1e6:.4g} urad, "
+              f"reference tilt {line.no_load_tilt * 1e6:.4g} urad, mean k {k}")
 
 
 def register(app: typer.Typer) -> None:

@@ -63,9 +63,28 @@ def refuse_step_reading(system: System, solver_name: str) -> None:
         )
 
 
-def _likely_cause(system: System, status: int, dt, omega) -> str:
+def _bound_cause(system: System, u, bound) -> str:
+    """Status 2: the displacement passed a bound that rebdyn set itself."""
+    from ..bearings.quasi_static import deflection_scale
+
+    scale = deflection_scale(system.bearing)
+    ratio = float(np.max(np.abs(u) / np.maximum(bound[:len(u)], 1e-300))) if len(u) else 0.0
+    factor = float(bound[0]) / scale if scale > 0 else float("nan")
+    text = (f"the displacement passed the bound rebdyn sets itself, {factor:.4g} x the "
+            f"deflection scale max(|Gr|, D/2000) = {scale:.4g} m")
+    if factor < 20.0:
+        return text + ("; that bound is tight for any motion: raise bound_factor "
+                       "(simulate(..., bound_factor=...), 100 by default)")
+    return text + (f" ({ratio:.3g} x the bound now): a bearing has failed long before, so the "
+                   "motion grows without limit at these conditions (unstable), or the step "
+                   "is too coarse for it")
+
+
+def _likely_cause(system: System, status: int, dt, omega, u=None, bound=None) -> str:
     ws = system.speed.maximum
     m = system.rotor.mass
+    if status == 2 and bound is not None and u is not None:
+        return _bound_cause(system, u, bound)
     if status == 3:
         return "the tolerance is too tight for the force model's non-smoothness, or max_steps low"
     if dt is not None and omega and dt * omega > 2.8:
@@ -89,14 +108,14 @@ def failure(system: System, status: int, t: float, x: np.ndarray, ndof: int, dt=
     v = x[ndof:2 * ndof]
     what = STATUS_TEXT.get(int(status), f"status {status}")
     if status == 2 and bound is not None:
-        d = int(np.argmax(np.abs(u) / bound[:ndof]))
-        what = (f"|{DOF_NAMES[d]}| = {abs(u[d]):.4g} exceeds the bound {bound[d]:.4g} "
-                "(100 x clearance by default)")
+        bound = np.asarray(bound, dtype=float)
+        d = int(np.argmax(np.abs(u) / np.maximum(bound[:ndof], 1e-300)))
+        what = f"|{DOF_NAMES[d]}| = {abs(u[d]):.4g} exceeds the bound {bound[d]:.4g}"
     state = ", ".join(f"{DOF_NAMES[i]}={u[i]:.4g}" for i in range(ndof))
     vel = ", ".join(f"{DOF_NAMES[i]}'={v[i]:.4g}" for i in range(ndof))
     return ComputationError(
         f"integration stopped at t = {t:.6g} s: {what}; state {state} (m, rad), {vel} "
-        f"(m/s, rad/s); likely cause: {_likely_cause(system, status, dt, omega)}"
+        f"(m/s, rad/s); likely cause: {_likely_cause(system, status, dt, omega, u, bound)}"
     )
 
 
