@@ -59,7 +59,7 @@ class CaseInfo(_Section):
 class BearingSection(_Section):
     section: ClassVar[str] = "bearing"
     quantities: ClassVar[dict[str, str]] = {"clearance": "length"}
-    non_negative: ClassVar[tuple[str, ...]] = ("clearance",)
+    non_negative: ClassVar[tuple[str, ...]] = ()  # a negative clearance is a preload
     designation: str | None = None
     file: str | None = None
     table: str | None = None

@@ -1,0 +1,74 @@
+"""Issue 18: zero clearance and preload in the dynamics; the state-bound hint."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rebdyn.errors import ComputationError
+from rebdyn.integrate import RK4, SaveAt
+from rebdyn.simulation import paper_case, simulate
+from rebdyn.system import state_bounds
+
+from .cli_helpers import rebdyn
+
+
+def _paper(clearance, **kw):
+    # the built-in case file's model: wang-zhu, step reading, paper unbalance
+    return paper_case(11000, 3000.0, 5e-6, force="wang-zhu", reading="step",
+                      clearance=clearance, **kw)
+
+
+def test_zero_clearance_runs_and_matches_1e_12(recwarn):
+    a = _paper(0.0)
+    b = _paper(1e-12)
+    # the bound no longer vanishes with the clearance: max(|Gr|, D/2000)
+    np.testing.assert_array_equal(state_bounds(a, 100.0), state_bounds(b, 100.0))
+    assert state_bounds(a, 100.0)[1] == pytest.approx(100 * 11e-3 / 2000)
+    ra = simulate(a, 0.02, RK4(steps_per_rev=256))
+    rb = simulate(b, 0.02, RK4(steps_per_rev=256))
+    assert ra.time.size == rb.time.size and ra.time.size > 900
+    # the clearance moves the contact by Gr/2 = 5e-13 m
+    assert np.max(np.abs(ra.u.values - rb.u.values)) < 2e-12
+    assert np.max(np.abs(ra.u.values[:, 1])) > 1e-6
+    assert not [w for w in recwarn if "divide by zero" in str(w.message)]
+
+
+def test_preload_dynamic_run_and_vibration_falls_with_preload():
+    """Varying-compliance vibration (no unbalance, 3 kN): peak-to-peak uy and ux
+    after the transient fall as the clearance closes and turns into preload."""
+    ptp = []
+    for gr in (20e-6, 0.0, -10e-6):
+        s = paper_case(11000, 3000.0, 0.0, unbalance="none", clearance=gr)
+        ds = simulate(s, 0.05, RK4(steps_per_rev=256), SaveAt(transient=0.03))
+        assert np.all(np.isfinite(ds.u.values))
+        ptp.append(np.ptp(ds.u.values[:, :2], axis=0))
+    ptp = np.array(ptp)
+    assert np.all(ptp[1] < 0.5 * ptp[0]) and np.all(ptp[2] < 0.01 * ptp[1])
+    # preloaded: the static position under 3 kN is inside the old clearance
+    s = paper_case(11000, 3000.0, 0.0, unbalance="none", clearance=-10e-6)
+    assert 0 < s.u_static[1] < 5e-6
+    assert s.bearing.loaded_elements(s.u_static, s.phi0) == 11
+
+
+def test_bound_failure_hint_does_not_blame_instability():
+    s = _paper(60e-6)
+    with pytest.raises(ComputationError) as exc:
+        simulate(s, 0.01, RK4(steps_per_rev=256), bound_factor=0.5)
+    msg = str(exc.value)
+    assert "bound rebdyn sets itself" in msg and "raise bound_factor" in msg
+    assert "unstable" not in msg
+
+
+def test_cli_runs_a_preloaded_case(tmp_path):
+    res = rebdyn("run", "wang-zhu-2019", "--set", "bearing.clearance=-10 um",
+                 "--set", "run.duration=0.02 s", "--set", "run.transient=0.01 s",
+                 "--out", str(tmp_path / "p.nc"), cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "Traceback" not in res.stderr and "Warning" not in res.stderr
+    res = rebdyn("run", "wang-zhu-2019", "--set", "bearing.clearance=0 um",
+                 "--set", "run.duration=0.02 s", "--set", "run.transient=0.01 s",
+                 "--out", str(tmp_path / "z.nc"), cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "divide by zero" not in res.stderr
+    assert math.isfinite(float(res.stdout.count("\n")))
