@@ -111,3 +111,22 @@ def test_unknown_option_exit_2():
 def test_debug_shows_traceback():
     res = rebdyn("bearing", "NU999X", "--debug")
     assert res.returncode != 0 and "Traceback" in res.stderr
+
+
+def test_bearing_load_line_off_the_axes():
+    """Issue 19 item 1: 3 kN at 45 deg reported 0 N/um per axis."""
+    out = rebdyn_json("bearing", "NU306ECJ", "--fx", "2121.32", "--fy", "2121.32")
+    ref = rebdyn_json("bearing", "NU306ECJ", "--fy", "3000")
+    assert out["mean_stiffness"][:3] == [None, None, None]
+    assert out["load_line"]["stiffness"] == pytest.approx(ref["load_line"]["stiffness"], rel=1e-4)
+    assert ref["load_line"]["stiffness"] == pytest.approx(ref["mean_stiffness"][1], rel=1e-12)
+    res = rebdyn("bearing", "NU306ECJ", "--fx", "2121.32", "--fy", "2121.32")
+    assert res.returncode == 0 and "load line (0.7071, 0.7071, 0)" in res.stdout
+    assert "mean k 315.8 N/um" in res.stdout
+
+
+def test_bearing_preloaded_table():
+    res = rebdyn("bearing", "NU306ECJ", "--clearance", "-10 um", "--fy", "3 kN")
+    assert res.returncode == 0, res.stderr
+    assert "loaded elements 11 of 11" in res.stdout
+    assert "first element leaves contact at 5.211 um" in res.stdout

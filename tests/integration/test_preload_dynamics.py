@@ -72,3 +72,32 @@ def test_cli_runs_a_preloaded_case(tmp_path):
     assert res.returncode == 0, res.stderr
     assert "divide by zero" not in res.stderr
     assert math.isfinite(float(res.stdout.count("\n")))
+
+
+def test_failure_message_with_a_zero_bound_has_no_numpy_warning():
+    import warnings
+
+    from rebdyn.integrate._common import failure
+
+    s = _paper(60e-6)
+    x = np.array([1.23e-11, 5.6e-6, 1.7e-6, 2.9e-4])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        err = failure(s, 2, 2.1e-5, x, 2, bound=np.zeros(5))
+    assert "exceeds the bound 0" in str(err) and "sets itself" in str(err)
+
+
+@pytest.mark.parametrize("force,opts,tol", [
+    ("restoring", {}, 0.01),
+    ("wang-zhu", {"reading": "step"}, 0.01),
+    ("wang-zhu", {"reading": "equilibrium"}, 0.01),
+    ("time-varying-stiffness", {"reference_load": [0, 3000, 0, 0, 0]}, 0.03),
+])
+def test_every_force_model_runs_preloaded(force, opts, tol):
+    rev = 2 * math.pi / (11000 * math.pi / 30)
+    s = paper_case(force=force, clearance=-10e-6, **opts)
+    ds = simulate(s, 20 * rev, RK4(steps_per_rev=256), SaveAt(every=16))
+    uy = ds.u.sel(dof="uy").values
+    assert np.all(np.isfinite(uy))
+    # around the preloaded static position (2.53 um under 3 kN, inside the old clearance)
+    assert uy.mean() == pytest.approx(s.u_static[1], rel=tol)
