@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from rebdyn.bearings import ball_kernel as bk
 from rebdyn.bearings import (
     build_model,
     catalogue,
@@ -16,7 +17,6 @@ from rebdyn.bearings import (
     static_equilibrium,
     unloading_deflection,
 )
-from rebdyn.bearings import ball_kernel as bk
 from rebdyn.errors import InputError
 
 ON_Y = math.pi / 2
