@@ -101,3 +101,28 @@ def test_every_force_model_runs_preloaded(force, opts, tol):
     assert np.all(np.isfinite(uy))
     # around the preloaded static position (2.53 um under 3 kN, inside the old clearance)
     assert uy.mean() == pytest.approx(s.u_static[1], rel=tol)
+
+
+def test_angular_contact_axial_preload_force():
+    """A single 7205 B with an axial preload force (its axial load Wz) under
+    500 N radial: the radial stiffness and the loaded balls rise with the
+    preload, and the varying-compliance vibration falls (5 DOF)."""
+    from rebdyn.bearings import build_model, catalogue, static_analysis
+    from rebdyn.rotor import Rotor, Unbalance
+    from rebdyn.system import Speed, build_system
+
+    m = build_model(catalogue.get("7205 B"))
+    rows = [static_analysis(m, [0, 500, fz, 0, 0], math.pi / 2) for fz in (200, 500, 1000, 2000)]
+    kyy = [r.alternating_stiffness[1, 1] for r in rows]
+    assert np.all(np.diff(kyy) > 0)
+    assert [r.loaded_elements for r in rows] == sorted(r.loaded_elements for r in rows)
+    assert rows[-1].loaded_elements == 13
+    rotor = Rotor.solid_shaft(2.14, 0.03)
+    ptp = []
+    for fz in (300.0, 2000.0):
+        s = build_system(rotor, m, [0, 500, fz, 0, 0], Speed.rpm(6000), force="restoring",
+                         unbalance=Unbalance("none"), alpha=1e-2, beta=1e-6, phi0=math.pi / 2)
+        ds = simulate(s, 0.03, RK4(steps_per_rev=256), SaveAt(transient=0.015), dofs="all")
+        assert np.all(np.isfinite(ds.u.values))
+        ptp.append(np.ptp(ds.u.values[:, :2], axis=0))
+    assert np.all(ptp[1] < 0.01 * ptp[0])
