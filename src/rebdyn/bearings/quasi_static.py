@@ -40,8 +40,7 @@ def deflection_scale(model: BearingModel) -> float:
     the order of an element's elastic approach under a moderate load, ~1 kN
     per roller of the NU306 ECJ); for a load table the larger of its diametral
     zero region ``2 r_zero`` and its last deflection. Used for the default
-    state bound of the dynamics (``docs/bearing-model.md``) and as the
-    rounding floor of the equilibrium residual.
+    state bound and tolerances of the dynamics (``docs/bearing-model.md``).
     """
     b = model.bearing
     diameter = getattr(b, "element_diameter", None)
@@ -185,7 +184,10 @@ def static_equilibrium(
         Start for the Newton iteration (skips step 2).
     rtol : float
         Converged when the residual norm is below ``rtol`` times the load norm
-        (moments divided by a bearing length).
+        (moments divided by a bearing length), or, for a load so light that
+        this is below the rounding of the reaction, below 64 ulps of
+        ``k_max (|u| + l)`` (``l``: ``|Gr|/2`` for rollers, the groove distance
+        for balls), a scale that does not vanish with the load.
 
     Returns
     -------
