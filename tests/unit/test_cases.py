@@ -62,7 +62,7 @@ def test_overrides_parse_values():
         ("model.force=time-varying-stiffness", "model.reference_load is missing"),
         ("colour.red=1", "unknown key 'colour'"),
         ("unbalance.eccentricity=-5 um", "unbalance.eccentricity"),
-        ("bearing.clearance=-1 um", "bearing.clearance"),
+        ("bearing.clearance=3 kN", "bearing.clearance"),  # -1 um is a preload now
         ("sweep.speeds=50000:8000:10", "0 < START < STOP"),
         ("integrator.steps_per_revolution=3", "integrator.steps_per_revolution"),
         ("speed.shaft=11000 N", "expected an angular velocity"),
@@ -107,3 +107,13 @@ def test_speed_lists():
     for bad in ("8000:50000", "a:b:c", "8000:50000:1", []):
         with pytest.raises(InputError):
             parse_speed_list(bad)
+
+
+def test_negative_clearance_is_a_preload():
+    # issue 18: refused before ("must be >= 0"); the geometry checks its limit
+    case, _ = read_case("wang-zhu-2019", ["bearing.clearance=-1 um"])
+    assert case.bearing.clearance == "-1 um"
+    plan = resolve(case)
+    assert plan.system.bearing.bearing.clearance == -1e-6
+    with pytest.raises(InputError, match=r"clearance = -0.001 is invalid: .*preload"):
+        resolve(read_case("wang-zhu-2019", ["bearing.clearance=-1 mm"])[0])
