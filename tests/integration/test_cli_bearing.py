@@ -78,13 +78,17 @@ def test_bearing_file_spec(tmp_path):
     "args,fragment",
     [
         (("bearing", "NU999X"), "not in the catalogue"),
-        (("bearing", "NU306ECJ", "--clearance", "-5 um"), "clearance"),
+        (("bearing", "NU306ECJ", "--clearance", "-500 um"), "clearance"),
         (("bearing", "NU306ECJ", "--fy", "3 m"), "expected a force"),
         (("bearing", "NU306ECJ", "--fy", "lots"), "--fy"),
         (("bearing", "NU306ECJ", "--fz", "1 kN"), "carries no load in uz"),
         (("bearing", "NU306ECJ", "--speed", "3 kN"), "expected an angular velocity"),
         (("bearing", "NU306ECJ", "--fy", "1 kN", "--plot", "x.gif"), "suffix"),
         (("bearing", "missing-file.toml"), "does not exist"),
+        # issue 19: a thrust against an angular-contact bearing was a ValueError traceback
+        (("bearing", "7205 B", "--fz", "-2 kN", "--fy", "1 kN"), "carries axial load only"),
+        # issue 19 item 4: a single angular-contact bearing under a radial load alone
+        (("bearing", "7205 B", "--fy", "1 kN"), "no unique position"),
     ],
 )
 def test_bearing_bad_input(tmp_path, args, fragment):
@@ -124,7 +128,8 @@ def test_bearing_table_csv_points_to_case_files(tmp_path):
     assert "[bearing]" in res.stderr and "not valid TOML" not in res.stderr
 
 
-_CELL = re.compile(r"(-?\d[\d.]*(?:e[-+]\d+)?|inf) (N m/urad|N/um|N m|N|urad|um)(?= |$)")
+# 'number unit', or a bare '-' where a value has no meaning (Eq. 7 per axis off the axes)
+_CELL = re.compile(r"(?<= )(-?\d[\d.]*(?:e[-+]\d+)?|inf|-)(?: (N m/urad|N/um|N m|N|urad|um))?(?= |$)")
 
 
 def _table_rows(stdout: str) -> dict[str, list[tuple[float, str]]]:
@@ -137,17 +142,20 @@ def _table_rows(stdout: str) -> dict[str, list[tuple[float, str]]]:
             # every column is 'number unit' and consecutive columns are apart
             assert len(cells) == 5, line
             assert not re.search(r"(um|urad|N)[-\d]", line), line
-            rows[name] = [(float(v), u) for v, u in cells]
+            assert all(u or v == "-" for v, u in cells), line
+            rows[name] = [(None if v == "-" else float(v), u) for v, u in cells]
     assert len(rows) == 5, stdout
     return rows
 
 
 def test_bearing_table_columns_apart_and_round_off_zero():
-    # 7205 B, 1 kN radial: a -9610 urad tilt next to a u0 of 1e-18 rad printed as one token
-    res = rebdyn("bearing", "7205 B", "--fy", "1 kN")
+    # 7205 B, 1 kN radial (with the axial load a single angular-contact bearing needs): a
+    # -7884 urad tilt next to a u0 of 1e-18 rad was printed as one token
+    load = ("--fy", "1 kN", "--fz", "300 N")
+    res = rebdyn("bearing", "7205 B", *load)
     assert res.returncode == 0, res.stderr
     rows = _table_rows(res.stdout)
-    out = rebdyn_json("bearing", "7205 B", "--fy", "1 kN")
+    out = rebdyn_json("bearing", "7205 B", *load)
     u = out["displacement"]
     # ux is rounding in the solver (1e-19 m against 112 um in y) and is printed as 0
     assert abs(u[0]) < 1e-15 and rows["x"][1] == (0.0, "um")
@@ -172,3 +180,22 @@ def test_bearing_plot_along_the_load(tmp_path):
     res = rebdyn("bearing", "NU306ECJ", "--plot", str(tmp_path / "none.png"))
     assert_one_line_error(res, "--plot is invalid without a load")
     assert not (tmp_path / "none.png").exists()
+
+
+def test_bearing_load_line_off_the_axes():
+    """Issue 19 item 1: 3 kN at 45 deg reported 0 N/um per axis."""
+    out = rebdyn_json("bearing", "NU306ECJ", "--fx", "2121.32", "--fy", "2121.32")
+    ref = rebdyn_json("bearing", "NU306ECJ", "--fy", "3000")
+    assert out["mean_stiffness"][:3] == [None, None, None]
+    assert out["load_line"]["stiffness"] == pytest.approx(ref["load_line"]["stiffness"], rel=1e-4)
+    assert ref["load_line"]["stiffness"] == pytest.approx(ref["mean_stiffness"][1], rel=1e-12)
+    res = rebdyn("bearing", "NU306ECJ", "--fx", "2121.32", "--fy", "2121.32")
+    assert res.returncode == 0 and "load line (0.7071, 0.7071, 0)" in res.stdout
+    assert "mean k 315.8 N/um" in res.stdout
+
+
+def test_bearing_preloaded_table():
+    res = rebdyn("bearing", "NU306ECJ", "--clearance", "-10 um", "--fy", "3 kN")
+    assert res.returncode == 0, res.stderr
+    assert "loaded elements 11 of 11" in res.stdout
+    assert "first element leaves contact at 5.211 um" in res.stdout

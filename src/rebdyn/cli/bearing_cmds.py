@@ -163,7 +163,8 @@ ZERO_TOL = 1e-9
 
 def _column(values, units) -> list[str]:
     """One table column: each value in its unit to 4 significant digits, as ``'value unit'``,
-    padded to a common width; round-off (``ZERO_TOL``) shown as 0, infinity as ``inf``."""
+    padded to a common width; round-off (``ZERO_TOL``) shown as 0, infinity as ``inf``,
+    NaN (no meaning) as ``-``."""
     shown = [float(v) * f for v, (_, f) in zip(values, units, strict=True)]
     largest: dict[str, float] = {}
     for x, (u, _) in zip(shown, units, strict=True):
@@ -173,10 +174,12 @@ def _column(values, units) -> list[str]:
     for x, (u, _) in zip(shown, units, strict=True):
         if math.isfinite(x) and (abs(x) < ZERO_TOL or abs(x) <= ZERO_TOL * largest[u]):
             x = 0.0
-        nums.append(f"{x:.4g}")
+        nums.append("-" if math.isnan(x) else f"{x:.4g}")
     wn = max(len(n) for n in nums)
     wu = max(len(u) for u, _ in units)
-    return [f"{n:>{wn}} {u:<{wu}}" for n, (u, _) in zip(nums, units, strict=True)]
+    # a value with no meaning (NaN: e.g. Eq. 7 per axis off the axes) shows as a bare '-'
+    return [f"{n:>{wn}} {'' if n == '-' else u:<{wu}}"
+            for n, (u, _) in zip(nums, units, strict=True)]
 
 
 def _print_columns(names, columns) -> None:
@@ -204,9 +207,35 @@ def _print_table(b, model, res, omega):
         ("mean k", _column(res.mean_stiffness, _K_UNITS)),
         ("alt. k", _column(np.diag(res.alternating_stiffness), _K_UNITS)),
     ])
+    _print_load_line(res)
     print(f"loaded elements {res.loaded_elements} of {b.elements}; "
           f"Stribeck number {res.stribeck_number:.3f}")
     print("element loads / N: " + " ".join(f"{q:.0f}" for q in res.element_loads))
+
+
+def _print_load_line(res):
+    """The secant stiffness along the load line (docs/bearing-model.md)."""
+    line = res.load_line
+    if line is None:
+        return
+    if np.isnan(res.mean_stiffness).any():
+        print("mean k per axis: '-' where the load is off the axes or combines a force and "
+              "a moment (Eq. 7 per axis has no meaning there); along the load line:")
+    if line.force > 0:
+        e = ", ".join(f"{x:.4g}" for x in line.direction)
+        k = f"{line.stiffness / 1e6:.4g} N/um" if np.isfinite(line.stiffness) else "-"
+        text = (f"load line ({e}): force {line.force:.4g} N, deflection "
+                f"{line.deflection * 1e6:.4g} um, u0 {line.no_load_deflection * 1e6:.4g} um, "
+                f"mean k {k}")
+        if np.isfinite(line.unloading):
+            text += f"; preloaded: first element leaves contact at {line.unloading * 1e6:.4g} um"
+        print(text)
+    if line.moment > 0:
+        e = ", ".join(f"{x:.4g}" for x in line.tilt_direction)
+        k = f"{line.tilt_stiffness / 1e6:.4g} N m/urad" if np.isfinite(line.tilt_stiffness) \
+            else "-"
+        print(f"moment line ({e}): moment {line.moment:.4g} N m, tilt {line.tilt * 1e6:.4g} urad, "
+              f"reference tilt {line.no_load_tilt * 1e6:.4g} urad, mean k {k}")
 
 
 def register(app: typer.Typer) -> None:
