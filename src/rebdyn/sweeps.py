@@ -71,10 +71,11 @@ class SweepPoint:
         return sweep_point(self.point_context(omega), omega, state)
 
 
-def sweep_speeds(spec, key: str = "--speeds") -> np.ndarray:
+def sweep_speeds(spec, key: str = "--speeds", bare: str = "rad/s") -> np.ndarray:
     """Speeds in rad/s, ascending, from ``"START:STOP:COUNT"`` (rpm), a comma
     list ``"8000, 9000 rpm, 1000 rad/s"`` (bare numbers: rpm), or a sequence of
-    values (bare numbers: rad/s, as everywhere in the library)."""
+    values: bare numbers in ``bare``, rad/s as everywhere in the library, or
+    ``"rpm"`` for the values of a case file (the rule of docs/cli.md)."""
     from .cases import parse_speed_list
 
     if isinstance(spec, str) and "," in spec:
@@ -82,10 +83,13 @@ def sweep_speeds(spec, key: str = "--speeds") -> np.ndarray:
         spec = [f"{s} rpm" if _is_number(s) else s for s in items]
     elif isinstance(spec, str) and ":" not in spec and _is_number(spec.strip()):
         spec = [f"{spec.strip()} rpm"]
-    elif isinstance(spec, int | float):
+    elif isinstance(spec, int | float) and not isinstance(spec, bool):
         spec = [float(spec)]
     elif isinstance(spec, np.ndarray):
         spec = [float(v) for v in spec.ravel()]
+    if bare != "rpm" and isinstance(spec, list | tuple):
+        spec = [f"{v!r} {bare}" if isinstance(v, int | float) and not isinstance(v, bool)
+                else v for v in spec]
     w = np.asarray(parse_speed_list(spec, key=key), dtype=float)
     if np.unique(w).size != w.size:
         raise InputError(f"{key} = {spec!r} is invalid: the speeds must differ from each other")
@@ -171,8 +175,8 @@ def speed_sweep(
     sw = case.sweep if case.sweep is not None else SweepSection()
     direction = _check_direction(sw.direction if direction is None else direction,
                                  "direction" if direction is not None else "sweep.direction")
-    omegas = sweep_speeds(sw.speeds if speeds is None else speeds,
-                          "sweep.speeds" if speeds is None else "speeds")
+    omegas = (sweep_speeds(sw.speeds, "sweep.speeds", bare="rpm") if speeds is None
+              else sweep_speeds(speeds, "speeds"))
     if case.bearing.centrifugal:
         raise InputError("bearing.centrifugal = true is not supported by speed sweeps: the "
                          "bearing model is built at one speed (set it to false)")

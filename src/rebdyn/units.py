@@ -1,6 +1,17 @@
 """Unit strings at the edges: "13 mm", "45 um", "11000 rpm", "3 kN" -> SI floats.
 
 Parsing uses pint; inside rebdyn every number is SI (m, N, kg, s, rad, Pa).
+
+Two entry points:
+
+- :func:`to_si`, the library's: a number is SI already (``60e-6`` m);
+- :func:`quantity`, the user's (every command-line flag and case key that
+  takes a quantity): a bare number, one written without a unit, follows
+  :data:`BARE`, the one rule of docs/cli.md ("Numbers without units"). It is
+  read in the unit a user means where that reading is safe (a force in N, a
+  time in s, a shaft speed in rpm, an angle in degrees) and refused with a
+  hint where it is likely a mistake (a length: ``5`` is not 5 m, write
+  ``'5 um'``). A boolean is never a quantity.
 """
 
 from __future__ import annotations
@@ -10,7 +21,7 @@ import math
 
 from .errors import InputError
 
-__all__ = ["to_si", "DIMENSIONS"]
+__all__ = ["to_si", "quantity", "explicit", "bare_number", "shown", "DIMENSIONS", "BARE"]
 
 #: Names of the physical dimensions accepted by :func:`to_si`, with SI unit.
 DIMENSIONS = {
@@ -24,10 +35,34 @@ DIMENSIONS = {
     "angle": "rad",
     "angular_velocity": "rad/s",
     "time": "s",
+    "time_step": "s",
     "frequency": "Hz",
     "dimensionless": "",
     "stiffness": "N/m",
 }
+
+#: The bare-number rule (docs/cli.md): dimension -> (the unit a bare number is
+#: read in, or None when a bare number other than 0 is refused; an example of
+#: a valid value, used in every hint).
+BARE: dict[str, tuple[str | None, str]] = {
+    "length": (None, "5 um"),
+    "force": ("N", "3 kN"),
+    "moment": ("N*m", "5 N*m"),
+    "mass": ("kg", "2.14 kg"),
+    "inertia": ("kg*m**2", "2e-4 kg*m^2"),
+    "pressure": ("Pa", "210 GPa"),
+    "density": ("kg/m**3", "7850 kg/m^3"),
+    "angle": ("deg", "90 deg"),
+    "angular_velocity": ("rpm", "11000 rpm"),
+    "time": ("s", "0.1 s"),
+    "time_step": (None, "1 us"),
+    "frequency": ("Hz", "0.01 1/s"),
+    "dimensionless": ("", "0.5"),
+    "stiffness": ("N/m", "1e8 N/m"),
+}
+
+#: how a bare number's unit is written in a message and an explicit value
+_UNIT_TEXT = {"N*m": "N*m", "kg*m**2": "kg*m^2", "kg/m**3": "kg/m^3"}
 
 
 @functools.lru_cache(maxsize=1)
@@ -58,14 +93,49 @@ def _string_si(text: str, dimension: str):
                 else str(q.dimensionality))
 
 
+def _what(dimension: str) -> str:
+    what = {"time_step": "time step", "dimensionless": "number",
+            "angular_velocity": "speed"}.get(
+        dimension, dimension.replace("_", " "))
+    return ("an " if what[0] in "aeiou" else "a ") + what
+
+
+def shown(value) -> str:
+    """A value as the user wrote it: TOML's ``true``, a string in quotes."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value)
+
+
+def _is(name: str, value) -> str:
+    """``--flag '5' is`` for a flag, ``key = 5 is`` for a case key."""
+    return f"{name} {shown(value)} is" if name.startswith("-") else f"{name} = {shown(value)} is"
+
+
+def bare_number(value) -> float | None:
+    """The number of a bare value (``5``, ``5.0``, ``"5"``, ``" 5e-6 "``), else None."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int | float):
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(value.strip())
+        except ValueError:
+            return None
+    return None
+
+
 def to_si(value, dimension: str, name: str) -> float:
     """Convert a number (already SI) or a unit string to an SI float.
+
+    This is the library's reading; the user's edges use :func:`quantity`.
 
     Parameters
     ----------
     value : float, int or str
-        ``60e-6`` or ``"60 um"``; a bare number is taken as SI (rpm are not SI:
-        a speed given as a number is rad/s).
+        ``60e-6`` or ``"60 um"``; a number is taken as SI (a speed given as a
+        number is rad/s).
     dimension : str
         One of :data:`DIMENSIONS`.
     name : str
@@ -78,29 +148,103 @@ def to_si(value, dimension: str, name: str) -> float:
     >>> round(to_si("11000 rpm", "angular_velocity", "speed"), 6)
     1151.917306
     """
-    unit = DIMENSIONS[dimension]
-    if isinstance(value, bool):
-        raise InputError(f"{name} = {value!r} is invalid: it must be a number or a unit string")
-    if isinstance(value, int | float):
+    if isinstance(value, int | float) and not isinstance(value, bool):
         v = float(value)
-    elif isinstance(value, str):
-        v = _string_si(value.strip(), dimension)
-        if isinstance(v, tuple):
-            if v[0] == "parse":
-                raise InputError(
-                    f"{name} = {value!r} is invalid: not a number with a unit ({v[1]})"
-                )
-            what = dimension.replace("_", " ")
-            article = "an" if what[0] in "aeiou" else "a"
-            raise InputError(
-                f"{name} = {value!r} is invalid: expected {article} {what} "
-                f"(convertible to {unit or '1'}), got dimension {v[1]}"
-            )
-    else:
-        raise InputError(f"{name} = {value!r} is invalid: it must be a number or a unit string")
+        if not math.isfinite(v):
+            raise InputError(f"{_is(name, value)} invalid: it must be finite")
+        return v
+    return _from_string(value, dimension, name)
+
+
+def _from_string(value, dimension: str, name: str) -> float:
+    unit = DIMENSIONS[dimension]
+    example = BARE[dimension][1]
+    if not isinstance(value, str):
+        raise InputError(f"{_is(name, value)} invalid: expected {_what(dimension)} "
+                         f"such as '{example}'")
+    v = _string_si(value.strip(), dimension)
+    if isinstance(v, tuple):
+        if v[0] == "parse":
+            raise InputError(f"{_is(name, value)} invalid: not a number with a unit; "
+                             f"write {_what(dimension)} such as '{example}'")
+        raise InputError(
+            f"{_is(name, value)} invalid: expected {_what(dimension)} "
+            f"(convertible to {unit or '1'}), got dimension {v[1]}; write e.g. '{example}'"
+        )
     if not math.isfinite(v):
-        raise InputError(f"{name} = {value!r} is invalid: it must be finite")
-    if isinstance(value, str):
-        # drop the last-digit noise of unit conversion ("13 mm" -> 0.013, not 0.013000000000000001)
-        v = float(f"{v:.15g}")
-    return v
+        raise InputError(f"{_is(name, value)} invalid: it must be finite")
+    # drop the last-digit noise of unit conversion ("13 mm" -> 0.013, not 0.013000000000000001)
+    return float(f"{v:.15g}")
+
+
+def _suggest(x: float, unit: str, dimension: str) -> str:
+    """A bare length ``x`` written with ``unit``: ``5e-6`` (plausibly metres)
+    becomes ``'5 um'``, and so does ``5``."""
+    scale = _string_si(f"1 {unit}", dimension)
+    y = x / scale if 0 < abs(x) < 0.5 and scale < 1 else x
+    return f"{y:.6g} {unit}"
+
+
+def quantity(value, dimension: str, name: str, *, hint_unit: str | None = None,
+             advice: str | None = None) -> float:
+    """A user's value of a flag or case key in SI, by the bare-number rule.
+
+    Parameters
+    ----------
+    value : float, int or str
+        ``"60 um"``, ``"3 kN"``, or a bare number (``3000``, ``"3000"``) read
+        as :data:`BARE` says for the dimension.
+    dimension : str
+        One of :data:`DIMENSIONS`.
+    name : str
+        The flag or key as the user wrote it (``--eccentricity``, ``loads.fy``).
+    hint_unit : str, optional
+        The unit of the hint for a refused bare length (``"um"``, ``"mm"``).
+    advice : str, optional
+        The hint for a refused bare number, instead of the default.
+
+    Examples
+    --------
+    >>> quantity(3, "force", "loads.fy")
+    3.0
+    >>> round(quantity("11000", "angular_velocity", "--speed"), 6)
+    1151.917306
+    >>> quantity("5 um", "length", "--eccentricity")
+    5e-06
+    """
+    x = bare_number(value)
+    if x is None:
+        if isinstance(value, bool):
+            raise InputError(
+                f"{_is(name, value)} invalid: true/false is not {_what(dimension)}; "
+                f"write e.g. '{BARE[dimension][1]}'"
+            )
+        return _from_string(value, dimension, name)
+    if not math.isfinite(x):
+        raise InputError(f"{_is(name, value)} invalid: it must be finite")
+    unit, example = BARE[dimension]
+    if unit is None:
+        if x == 0.0:
+            return 0.0
+        if advice is None:
+            hint = _suggest(x, hint_unit or example.split()[-1], dimension)
+            advice = f"write '{hint}' (a bare number would be {x:g} {DIMENSIONS[dimension]})"
+        raise InputError(f"{_is(name, value)} invalid: {_what(dimension)} needs a unit; "
+                         f"{advice}")
+    if unit in ("rpm", "deg"):
+        # the same conversion as the string with its unit, to the last bit
+        return _from_string(f"{x!r} {unit}", dimension, name)
+    return x
+
+
+def explicit(value, dimension: str) -> str:
+    """The value as a unit string: a bare number gets the unit :data:`BARE`
+    reads it in (``"11000"`` -> ``"11000 rpm"``), so what is recorded in a
+    result does not depend on the rule; anything else is returned as written."""
+    x = bare_number(value)
+    unit = BARE[dimension][0]
+    if x is None or unit is None or not math.isfinite(x):
+        return str(value).strip()
+    digits = value.strip() if isinstance(value, str) else repr(value)
+    text = _UNIT_TEXT.get(unit, unit)
+    return f"{digits} {text}" if text else digits

@@ -7,7 +7,7 @@ import xarray as xr
 
 from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_json
 
-SHORT = ("--duration", "0.03 s", "--transient", "0.02 s", "--dt", "128")
+SHORT = ("--duration", "0.03 s", "--transient", "0.02 s", "--steps-per-rev", "128")
 
 
 def test_run_json_summary():
@@ -79,11 +79,28 @@ def test_case_commands(tmp_path):
         (("run",), "give a CASE"),
         (("case", "show", "nope"), "not built in"),
         (("case", "check", "missing.toml"), "does not exist"),
-        (("run", "wang-zhu-2019", "--dt", "4"), "steps_per_revolution"),
+        (("run", "wang-zhu-2019", "--steps-per-rev", "4"), "steps_per_revolution"),
+        (("run", "wang-zhu-2019", "--dt", "256"), "--steps-per-rev 256"),
+        (("run", "wang-zhu-2019", "--eccentricity", "5"), "write '5 um'"),
+        (("run", "wang-zhu-2019", "--dt", "1 us", "--integrator", "adaptive"),
+         "chooses its own step"),
     ],
 )
 def test_run_bad_input(tmp_path, args, fragment):
     assert_one_line_error(rebdyn(*args, cwd=tmp_path), fragment)
+
+
+def test_dt_is_a_time_step():
+    """--dt '20 us' at 11000 rpm runs 273 steps per revolution (the revolution,
+    5.4545 ms, over 20 us, rounded up): the same run as --steps-per-rev 273, and
+    the case it records says so."""
+    common = ("run", "wang-zhu-2019", "--model", "restoring", "--duration", "0.01 s",
+              "--transient", "0.005 s")
+    by_dt = rebdyn_json(*common, "--dt", "20 us")
+    by_n = rebdyn_json(*common, "--steps-per-rev", "273")
+    assert by_dt["stats"]["steps"] == by_n["stats"]["steps"] == math.ceil(0.01 / (60 / 11000
+                                                                                  / 273) - 1e-9)
+    assert by_dt["steady"] == by_n["steady"]
 
 
 def test_malformed_case_file(tmp_path):
@@ -96,7 +113,7 @@ def test_malformed_case_file(tmp_path):
 
 def test_diverging_run_exit_1():
     # an RK4 step far too large is refused before the run (bad input, 2) ...
-    res = rebdyn("run", "wang-zhu-2019", "--model", "restoring", "--dt", "8")
+    res = rebdyn("run", "wang-zhu-2019", "--model", "restoring", "--steps-per-rev", "8")
     assert res.returncode == 2 and "stability" in res.stderr.lower()
     # ... and a linear time-periodic model that grows without bound fails (1)
     res = rebdyn("run", "wang-zhu-2019", "--model", "wang-zhu", "--reading", "equilibrium",
@@ -122,7 +139,7 @@ def test_progress_bar_on_a_terminal():
     env = dict(os.environ, MPLBACKEND="Agg")
     proc = subprocess.Popen(
         [sys.executable, "-m", "rebdyn", "run", "wang-zhu-2019", "--model", "restoring",
-         "--duration", "20 s", "--transient", "19.9 s", "--dt", "512"],
+         "--duration", "20 s", "--transient", "19.9 s", "--steps-per-rev", "512"],
         stdout=subprocess.DEVNULL, stderr=slave, env=env,
     )
     os.close(slave)

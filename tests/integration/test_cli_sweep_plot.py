@@ -10,7 +10,7 @@ from .cli_helpers import assert_one_line_error, rebdyn
 
 SHORT_SWEEP = ("--set", "sweep.duration=0.02 s", "--set", "sweep.transient=0.01 s",
                "--set", "sweep.revolutions_min=4")
-SHORT_RUN = ("--duration", "0.03 s", "--transient", "0.01 s", "--dt", "128")
+SHORT_RUN = ("--duration", "0.03 s", "--transient", "0.01 s", "--steps-per-rev", "128")
 
 
 @pytest.fixture(scope="module")

@@ -65,7 +65,7 @@ def test_overrides_parse_values():
         ("bearing.clearance=-1 um", "bearing.clearance"),
         ("sweep.speeds=50000:8000:10", "0 < START < STOP"),
         ("integrator.steps_per_revolution=3", "integrator.steps_per_revolution"),
-        ("speed.shaft=11000 N", "expected an angular velocity"),
+        ("speed.shaft=11000 N", "expected a speed"),
     ],
 )
 def test_bad_values_one_line(override, fragment):
@@ -103,7 +103,9 @@ def test_bearing_sources(tmp_path):
 def test_speed_lists():
     w = parse_speed_list("8000:50000:200")
     assert len(w) == 200 and w[0] == pytest.approx(8000 * math.pi / 30)
-    assert np.allclose(parse_speed_list(["1000 rpm", 100.0]), [1000 * math.pi / 30, 100.0])
+    # the items of a case's list follow the bare-number rule: rpm
+    assert np.allclose(parse_speed_list(["1000 rpm", 100.0, "100 rad/s"]),
+                       [1000 * math.pi / 30, 100 * math.pi / 30, 100.0])
     for bad in ("8000:50000", "a:b:c", "8000:50000:1", []):
         with pytest.raises(InputError):
             parse_speed_list(bad)

@@ -16,6 +16,7 @@ from pydantic import ValidationError
 
 from ..bearings.bearing_file import pydantic_error, read_toml
 from ..errors import InputError
+from ..units import shown
 from .schema import Case
 
 __all__ = [
@@ -77,12 +78,39 @@ def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
     return out
 
 
+def _case_error(exc: ValidationError, data: dict, where: str) -> InputError:
+    """One line for the first pydantic error, naming the key as the user wrote
+    it: the location keeps only the keys present in the case (pydantic adds the
+    names of union branches, ``loads.fy.float``), and a section that is not a
+    table says so instead of naming a pydantic model."""
+    err = exc.errors()[0]
+    if err["type"] in ("value_error", "extra_forbidden", "missing"):
+        return pydantic_error(exc, where)
+    node, keys = data, []
+    for part in err["loc"]:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        else:
+            continue
+        keys.append(str(part))
+    key = ".".join(keys) or "case"
+    if err["type"] in ("model_type", "dict_type", "model_attributes_type"):
+        rule = f"it must be a table of keys, e.g. [{keys[0] if keys else 'loads'}] (docs/cases.md)"
+    else:
+        rule = err["msg"]
+    return InputError(f"{where}: {key} = {shown(node)} is invalid: {rule}")
+
+
 def case_from_mapping(data: dict, where: str = "case") -> Case:
     """Validate a case mapping."""
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: a case is a table of sections (docs/cases.md)")
     try:
         return Case.model_validate(data)
     except ValidationError as exc:
-        raise pydantic_error(exc, where) from None
+        raise _case_error(exc, data, where) from None
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
 
@@ -132,7 +160,7 @@ def build_bearing(case: Case, base: Path | None, speed: float):
     from ..bearings.bearing_file import bearing_from_mapping, load_bearing_file
 
     b = case.bearing
-    clearance = b.clearance
+    clearance = b.si("clearance")  # SI, by the bare-number rule (None: the bearing's)
 
     def rel(p):
         q = Path(p)

@@ -1,9 +1,12 @@
 """The TOML case file: one table per library object, validated with pydantic.
 
-Values are SI numbers or unit strings ("60 um", "11000 rpm", "3 kN"). Every
-quantity is checked for its dimension when the case is read, so a wrong unit,
-an unknown key or a value out of range is a one-line error naming the key,
-the value and the rule (see ``docs/cases.md`` for the full layout).
+Values are unit strings ("60 um", "11000 rpm", "3 kN") or bare numbers read
+by the one rule of :func:`rebdyn.units.quantity` (docs/cli.md, "Numbers
+without units": a force in N, a time in s, a speed in rpm, an angle in
+degrees; a bare length other than 0 is refused). Every quantity is checked
+for its dimension when the case is read, so a wrong unit, an unknown key, a
+boolean where a number belongs or a value out of range is a one-line error
+naming the key, the value and the rule (see ``docs/cases.md`` for the layout).
 """
 
 from __future__ import annotations
@@ -13,11 +16,13 @@ from typing import Any, ClassVar, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..errors import InputError
-from ..units import to_si
+from ..units import quantity, shown
 
 __all__ = ["Case", "StudySection", "SPEED_RANGE_HELP", "parse_speed_list"]
 
-Num = float | int | str
+#: a quantity: a unit string or a bare number; validated by ``quantity`` (not by
+#: a pydantic union, whose branch names would leak into the messages)
+Num = Any
 
 
 class _Section(BaseModel):
@@ -27,27 +32,44 @@ class _Section(BaseModel):
     #: fields that must be > 0 / >= 0 once in SI
     positive: ClassVar[tuple[str, ...]] = ()
     non_negative: ClassVar[tuple[str, ...]] = ()
+    #: the unit of the hint when a bare length is refused (default um)
+    hint_units: ClassVar[dict[str, str]] = {}
     section: ClassVar[str] = ""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_booleans(cls, data):
+        """true/false is refused wherever a number belongs (pydantic would read it as 1/0)."""
+        if isinstance(data, dict):
+            for k, v in data.items():
+                field = cls.model_fields.get(k)
+                if (isinstance(v, bool) and field is not None and field.annotation is not bool
+                        and k not in cls.quantities):
+                    raise InputError(f"{cls.section}.{k} = {shown(v)} is invalid: true/false is "
+                                     "not a number; write a number, e.g. 4")
+        return data
 
     @model_validator(mode="after")
     def _check_quantities(self):
-        for name, dim in self.quantities.items():
+        for name in self.quantities:
             v = getattr(self, name)
             if v is None:
                 continue
             key = f"{self.section}.{name}"
-            x = to_si(v, dim, key)  # raises InputError with the key
+            x = self.si(name)  # raises InputError with the key
             if name in self.positive and not x > 0:
-                raise InputError(f"{key} = {v!r} is invalid: it must be > 0")
+                raise InputError(f"{key} = {shown(v)} is invalid: it must be > 0")
             if name in self.non_negative and not x >= 0:
-                raise InputError(f"{key} = {v!r} is invalid: it must be >= 0")
+                raise InputError(f"{key} = {shown(v)} is invalid: it must be >= 0")
         return self
 
     def si(self, name: str) -> float | None:
+        """The SI value of a quantity key, by the bare-number rule (docs/cli.md)."""
         v = getattr(self, name)
         if v is None:
             return None
-        return to_si(v, self.quantities[name], f"{self.section}.{name}")
+        return quantity(v, self.quantities[name], f"{self.section}.{name}",
+                        hint_unit=self.hint_units.get(name))
 
 
 class CaseInfo(_Section):
@@ -87,6 +109,7 @@ class RotorSection(_Section):
         "polar_inertia": "inertia",
     }
     positive: ClassVar[tuple[str, ...]] = tuple(quantities)
+    hint_units: ClassVar[dict[str, str]] = {"shaft_diameter": "mm"}
     mass: Num
     shaft_diameter: Num | None = "30 mm"
     transverse_inertia: Num | None = None
@@ -195,11 +218,13 @@ class RunSection(_Section):
         return self
 
 
-SPEED_RANGE_HELP = "'START:STOP:COUNT' in rpm (e.g. '8000:50000:200') or a list of speeds"
+SPEED_RANGE_HELP = ("'START:STOP:COUNT' in rpm (e.g. '8000:50000:200') or a list of speeds "
+                    "(bare numbers rpm)")
 
 
 def parse_speed_list(spec, key: str = "sweep.speeds") -> list[float]:
-    """Speeds in rad/s from ``"8000:50000:200"`` (rpm) or a list of values."""
+    """Speeds in rad/s from ``"8000:50000:200"`` (rpm) or a list of values
+    (``["9000 rpm", 12000]``: bare numbers rpm, the rule of docs/cli.md)."""
     import math
 
     import numpy as np
@@ -219,7 +244,7 @@ def parse_speed_list(spec, key: str = "sweep.speeds") -> list[float]:
             )
         return list(np.linspace(a, b, n) * math.pi / 30.0)
     if isinstance(spec, list | tuple) and spec:
-        out = [to_si(v, "angular_velocity", key) for v in spec]
+        out = [quantity(v, "angular_velocity", key) for v in spec]
         if any(not (w > 0) for w in out):
             raise InputError(f"{key} = {spec!r} is invalid: every speed must be > 0")
         return out
@@ -231,7 +256,7 @@ class SweepSection(_Section):
     quantities: ClassVar[dict[str, str]] = {"duration": "time", "transient": "time"}
     positive: ClassVar[tuple[str, ...]] = ("duration",)
     non_negative: ClassVar[tuple[str, ...]] = ("transient",)
-    speeds: str | list[Num] = "8000:50000:200"
+    speeds: Any = "8000:50000:200"  # validated by parse_speed_list
     direction: Literal["up", "down", "both"] = "both"
     duration: Num = "0.05 s"
     transient: Num = "0.03 s"

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import typer
 
-from ..units import to_si
-from .common import angle_deg, load_vector, number_or_string, print_json, resolve_bearing
+from ..errors import InputError
+from .common import angle_deg, flag_value, load_vector, print_json, resolve_bearing
 
 
 def catalogue_cmd(
@@ -54,17 +54,20 @@ def catalogue_cmd(
 
 def bearing_cmd(
     spec: str = typer.Argument(..., help="Designation (e.g. NU306ECJ) or a TOML bearing file."),
-    clearance: str = typer.Option(None, help="Diametral clearance, e.g. '45 um'."),
-    fx: str = typer.Option(None, help="Load in x, e.g. '2 kN' (SI number: N)."),
+    clearance: str = typer.Option(None, help="Diametral clearance, e.g. '45 um' (a unit is "
+                                  "required)."),
+    fx: str = typer.Option(None, help="Load in x, e.g. '2 kN' (a bare number: N)."),
     fy: str = typer.Option(None, help="Load in y, e.g. '10 kN'."),
     fz: str = typer.Option(None, help="Axial load (not carried by NU bearings)."),
-    mx: str = typer.Option(None, help="Moment about x, e.g. '5 N*m'."),
+    mx: str = typer.Option(None, help="Moment about x, e.g. '5 N*m' (a bare number: N m)."),
     my: str = typer.Option(None, help="Moment about y."),
     cage_angle: str = typer.Option(
-        None, "--cage-angle", help="Cage angle in degrees (default: an element on the load line)."
+        None, "--cage-angle", help="Cage angle, e.g. '10 deg' (a bare number: degrees; default: "
+        "an element on the load line)."
     ),
     speed: str = typer.Option(
-        None, help="Shaft speed for centrifugal element loads, e.g. '11000 rpm'."
+        None, help="Shaft speed for centrifugal element loads, e.g. '11000 rpm' (a bare "
+        "number: rpm)."
     ),
     plot: str = typer.Option(
         None, help="Write the load–deflection curve over the cage cycle (PNG/SVG/PDF)."
@@ -78,9 +81,12 @@ def bearing_cmd(
     """
     from ..bearings import build_model, static_analysis
 
-    b = resolve_bearing(spec, clearance)
+    gap = flag_value(clearance, "length", "--clearance")
     W = load_vector(fx, fy, fz, mx, my)
-    omega = 0.0 if speed is None else to_si(number_or_string(speed), "angular_velocity", "--speed")
+    omega = flag_value(speed, "angular_velocity", "--speed") or 0.0
+    if omega < 0:
+        raise InputError(f"--speed {speed!r} is invalid: it must be >= 0")
+    b = resolve_bearing(spec, gap)
     model = build_model(b, speed=omega)
     load_dir = math.atan2(W[1], W[0]) if (W[0] or W[1]) else math.pi / 2
     phi = angle_deg(cage_angle, "--cage-angle", math.degrees(load_dir))

@@ -8,10 +8,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..jsonsafe import jsonable
-from ..units import to_si
+from ..units import explicit, quantity
 
-__all__ = ["resolve_bearing", "load_vector", "print_json", "angle_deg", "number_or_string"]
+__all__ = ["resolve_bearing", "load_vector", "print_json", "angle_deg", "number_or_string",
+           "flag_value", "flag_override", "steps_for_dt", "STEP_LIMITS"]
+
+#: the bounds of integrator.steps_per_revolution (cases/schema.py)
+STEP_LIMITS = (8, 100_000)
 
 
 def resolve_bearing(spec: str, clearance: str | None = None):
@@ -34,8 +39,49 @@ def load_vector(fx, fy, fz, mx, my) -> np.ndarray:
         ("--mx", mx, "moment"),
         ("--my", my, "moment"),
     ):
-        vals.append(0.0 if v is None else to_si(number_or_string(v), dim, name))
+        vals.append(0.0 if v is None else quantity(v, dim, name))
     return np.array(vals)
+
+
+def flag_value(value: str | None, dimension: str, name: str, **kw) -> float | None:
+    """A flag's value in SI by the bare-number rule (rebdyn.units.quantity), None if absent."""
+    return None if value is None else quantity(value, dimension, name, **kw)
+
+
+def flag_override(key: str, value: str | None, dimension: str, name: str, **kw) -> list[str]:
+    """``[key="value with its unit"]`` for a quantity flag, checked first so a bad
+    value is refused naming the flag; a bare number gets the unit it is read
+    in (``--speed 11000`` -> ``speed.shaft="11000 rpm"``), so the recorded case
+    says what was meant."""
+    if value is None:
+        return []
+    flag_value(value, dimension, name, **kw)
+    text = explicit(value, dimension).replace("\\", "\\\\").replace('"', '\\"')
+    return [f'{key}="{text}"']
+
+
+def steps_for_dt(dt: float, omega_max: float, method: str, shown: str, where: str) -> int:
+    """RK4 steps per shaft revolution for a time step ``dt`` (s): the RK4 step
+    is 2 pi / (omega_max N) (docs/dynamics.md), so N = ceil(2 pi / (omega_max dt))
+    and the step run is at most ``dt``. Refused for the adaptive integrators
+    (they choose their own step) and outside the bounds of
+    ``integrator.steps_per_revolution``."""
+    if method != "rk4":
+        raise InputError(f"--dt {shown!r} is invalid with integrator.method = {method!r}: "
+                         "an adaptive integrator chooses its own step (set --rtol/--atol); "
+                         "--dt sets the fixed step of rk4")
+    if not dt > 0:
+        raise InputError(f"--dt {shown!r} is invalid: the time step must be > 0")
+    rev = 2.0 * math.pi / omega_max
+    n = math.ceil(rev / dt * (1 - 1e-12))
+    lo, hi = STEP_LIMITS
+    if not lo <= n <= hi:
+        raise InputError(
+            f"--dt {shown!r} is invalid: one revolution at {where} is {rev:.4g} s, so it gives "
+            f"{n} steps per revolution, outside {lo}..{hi}; use a step from {rev / hi:.3g} s "
+            f"to {rev / lo:.3g} s"
+        )
+    return n
 
 
 def number_or_string(v: str):
@@ -47,13 +93,11 @@ def number_or_string(v: str):
 
 
 def angle_deg(value: str | None, name: str, default: float) -> float:
-    """An angle in degrees (bare number) or with a unit, returned in rad."""
+    """An angle in rad from a bare number in degrees or a value with a unit
+    (the bare-number rule); ``default`` is in degrees."""
     if value is None:
         return math.radians(default)
-    try:
-        return math.radians(float(value))
-    except ValueError:
-        return to_si(value, "angle", name)
+    return quantity(value, "angle", name)
 
 
 def print_json(obj) -> None:

@@ -28,7 +28,8 @@ def plot_cmd(
     out: str = typer.Option(
         None, help="Figure file (.png, .svg, .pdf); default RESULT-KIND.png beside the result."
     ),
-    fmax: float = typer.Option(None, help="Highest frequency shown (spectrum, waterfall), Hz."),
+    fmax_text: str = typer.Option(None, "--fmax", help="Highest frequency shown (spectrum, "
+                                  "waterfall), e.g. '3 kHz' (a bare number: Hz)."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors."),
 ) -> None:
     """Plot a run result or a sweep store, axes in engineering units.
@@ -47,8 +48,11 @@ def plot_cmd(
                          f"{', '.join(FIGURE_FORMATS)}")
     if Path(out).is_dir():
         raise InputError(f"--out '{out}' is a folder: give a file name")
-    if fmax is not None and not (math.isfinite(fmax) and fmax > 0):
-        raise InputError(f"--fmax {fmax!r} is invalid: it must be a frequency > 0 Hz")
+    from ..units import quantity
+
+    fmax = None if fmax_text is None else quantity(fmax_text, "frequency", "--fmax")
+    if fmax is not None and not fmax > 0:
+        raise InputError(f"--fmax {fmax_text!r} is invalid: it must be a frequency > 0 Hz")
     ds = _load(result)
     from ..sweeps import is_sweep
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from ..errors import InputError
-from .common import number_or_string, print_json
+from .common import flag_override, flag_value, print_json, steps_for_dt
 
 case_app = typer.Typer(help="Built-in cases and case files.\n\nExample: rebdyn case show "
                         "wang-zhu-2019 > my-case.toml", no_args_is_help=True)
@@ -17,24 +17,33 @@ case_app = typer.Typer(help="Built-in cases and case files.\n\nExample: rebdyn c
 MODEL_CHOICES = ("restoring", "wang-zhu", "time-varying-stiffness")
 
 
+DT_ADVICE = "write e.g. '1 us' (for {n} steps per revolution: --steps-per-rev {n})"
+
+
+def dt_seconds(dt: str | None, steps_per_rev: int | None) -> float | None:
+    """``--dt`` in s (a bare number is refused: it was the steps per revolution)."""
+    if dt is None:
+        return None
+    if steps_per_rev is not None:
+        raise InputError(f"--dt {dt!r} and --steps-per-rev {steps_per_rev} are invalid together: "
+                         "give the RK4 step as a time (--dt) or per revolution, not both")
+    n = dt.strip()
+    return flag_value(dt, "time_step", "--dt", advice=DT_ADVICE.format(n=n))
+
+
 def _overrides(
-    speed, fx, fy, eccentricity, model, reading, unbalance, integrator, dt, rtol, atol,
-    duration, transient, decimate, sets,
+    speed, fx, fy, eccentricity, model, reading, unbalance, integrator, steps_per_rev, rtol,
+    atol, duration, transient, decimate, sets,
 ) -> list[str]:
     o = []
 
     def q(v):  # quote a string for TOML
-        return '"' + str(v).replace('"', '\\"') + '"'
+        return '"' + str(v).replace('\\', '\\\\').replace('"', '\\"') + '"'
 
-    if speed is not None:
-        bare = isinstance(number_or_string(speed), float)  # a bare number is rpm
-        o.append(f"speed.shaft={q(speed + ' rpm' if bare else speed)}")
-    if fx is not None:
-        o.append(f"loads.fx={q(fx)}")
-    if fy is not None:
-        o.append(f"loads.fy={q(fy)}")
-    if eccentricity is not None:
-        o.append(f"unbalance.eccentricity={q(eccentricity)}")
+    o += flag_override("speed.shaft", speed, "angular_velocity", "--speed")
+    o += flag_override("loads.fx", fx, "force", "--fx")
+    o += flag_override("loads.fy", fy, "force", "--fy")
+    o += flag_override("unbalance.eccentricity", eccentricity, "length", "--eccentricity")
     if model is not None:
         o.append(f"model.force={q(model)}")
     if reading is not None:
@@ -43,16 +52,14 @@ def _overrides(
         o.append(f"unbalance.model={q(unbalance)}")
     if integrator is not None:
         o.append(f"integrator.method={q(integrator)}")
-    if dt is not None:
-        o.append(f"integrator.steps_per_revolution={dt}")
+    if steps_per_rev is not None:
+        o.append(f"integrator.steps_per_revolution={steps_per_rev}")
     if rtol is not None:
-        o.append(f"integrator.rtol={rtol}")
+        o.append(f"integrator.rtol={rtol!r}")
     if atol is not None:
-        o.append(f"integrator.atol={atol}")
-    if duration is not None:
-        o.append(f"run.duration={q(duration)}")
-    if transient is not None:
-        o.append(f"run.transient={q(transient)}")
+        o.append(f"integrator.atol={atol!r}")
+    o += flag_override("run.duration", duration, "time", "--duration")
+    o += flag_override("run.transient", transient, "time", "--transient")
     if decimate is not None:
         o.append(f"run.decimate={decimate}")
     return o + list(sets or [])
@@ -64,19 +71,23 @@ def run_cmd(
     ),
     from_result: str = typer.Option(None, "--from", help="Repeat the case recorded in a result."),
     speed: str = typer.Option(None, help="Shaft speed, e.g. '12000 rpm' (a bare number: rpm)."),
-    fx: str = typer.Option(None, help="Static load in x, e.g. '0.5 kN'."),
-    fy: str = typer.Option(None, help="Static load in y, e.g. '3 kN'."),
-    eccentricity: str = typer.Option(None, help="Static eccentricity, e.g. '5 um'."),
+    fx: str = typer.Option(None, help="Static load in x, e.g. '0.5 kN' (a bare number: N)."),
+    fy: str = typer.Option(None, help="Static load in y, e.g. '3 kN' (a bare number: N)."),
+    eccentricity: str = typer.Option(None, help="Static eccentricity, e.g. '5 um' (a unit "
+                                     "is required)."),
     model: str = typer.Option(None, help=f"Bearing-force model: {', '.join(MODEL_CHOICES)}."),
     reading: str = typer.Option(None, help="wang-zhu reading: step or equilibrium."),
     unbalance: str = typer.Option(None, help="Unbalance model: paper, classical or none."),
     integrator: str = typer.Option(
         None, help="rk4, adaptive (Dormand-Prince 5(4)), dop853 (compiled DOP853) or scipy."
     ),
-    dt: int = typer.Option(None, "--dt", help="RK4 steps per shaft revolution."),
+    steps_per_rev: int = typer.Option(None, "--steps-per-rev",
+                                      help="RK4 steps per shaft revolution, e.g. 256."),
+    dt: str = typer.Option(None, "--dt", help="RK4 time step, e.g. '1 us': converted to steps "
+                           "per revolution at the highest speed of the run (rk4 only)."),
     rtol: float = typer.Option(None, help="Relative tolerance (adaptive, dop853, scipy)."),
     atol: float = typer.Option(None, help="Absolute tolerance (adaptive, dop853, scipy)."),
-    duration: str = typer.Option(None, help="Simulated time, e.g. '0.2 s'."),
+    duration: str = typer.Option(None, help="Simulated time, e.g. '0.2 s' (a bare number: s)."),
     transient: str = typer.Option(None, help="Initial time not saved, e.g. '0.1 s'."),
     decimate: int = typer.Option(None, help="Save every N-th step."),
     sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),
@@ -96,8 +107,9 @@ def run_cmd(
 
     if (case is None) == (from_result is None):
         raise InputError("give a CASE (built-in name or TOML file) or --from RESULT.nc, not both")
-    extra = _overrides(speed, fx, fy, eccentricity, model, reading, unbalance, integrator, dt,
-                       rtol, atol, duration, transient, decimate, sets)
+    dt_s = dt_seconds(dt, steps_per_rev)
+    extra = _overrides(speed, fx, fy, eccentricity, model, reading, unbalance, integrator,
+                       steps_per_rev, rtol, atol, duration, transient, decimate, sets)
     if out is not None and not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
     if from_result is not None:
@@ -114,6 +126,11 @@ def run_cmd(
         base = Path(ds0.attrs.get("case_base", ".")) if ds0.attrs.get("case_base") else None
     else:
         c, base = read_case(case, extra)
+    if dt_s is not None:
+        sp = c.speed
+        w = max(sp.si("shaft"), sp.si("end") or 0.0)
+        c.integrator.steps_per_revolution = steps_for_dt(
+            dt_s, w, c.integrator.method, dt, f"{w * 30 / math.pi:.6g} rpm")
     with _RunProgress(quiet) as bar:
         bar.stage("building the system")
         plan = resolve(c, base)

@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from ..errors import InputError
-from .common import print_json
+from .common import flag_override, print_json, steps_for_dt
 
 MODEL_CHOICES = ("restoring", "wang-zhu", "time-varying-stiffness")
 
@@ -38,10 +38,14 @@ def sweep_cmd(
     out: str = typer.Option(None, help="Write the sweep store (NetCDF, FILE.nc)."),
     model: str = typer.Option(None, help=f"Bearing-force model: {', '.join(MODEL_CHOICES)}."),
     reading: str = typer.Option(None, help="wang-zhu reading: step or equilibrium."),
-    fx: str = typer.Option(None, help="Static load in x, e.g. '0.5 kN'."),
-    fy: str = typer.Option(None, help="Static load in y, e.g. '3 kN'."),
-    eccentricity: str = typer.Option(None, help="Static eccentricity, e.g. '5 um'."),
-    dt: int = typer.Option(None, "--dt", help="RK4 steps per shaft revolution."),
+    fx: str = typer.Option(None, help="Static load in x, e.g. '0.5 kN' (a bare number: N)."),
+    fy: str = typer.Option(None, help="Static load in y, e.g. '3 kN' (a bare number: N)."),
+    eccentricity: str = typer.Option(None, help="Static eccentricity, e.g. '5 um' (a unit "
+                                     "is required)."),
+    steps_per_rev: int = typer.Option(None, "--steps-per-rev",
+                                      help="RK4 steps per shaft revolution, e.g. 256."),
+    dt: str = typer.Option(None, "--dt", help="RK4 time step, e.g. '1 us': converted to steps "
+                           "per revolution at the highest speed of the sweep."),
     sets: list[str] = typer.Option(
         None, "--set", help="Any case field: key.path=value, e.g. sweep.duration='0.05 s'."
     ),
@@ -77,15 +81,24 @@ def sweep_cmd(
         raise InputError(f"--workers {workers} is invalid: it must be >= 1")
     if speeds is not None:
         sweep_speeds(speeds, "--speeds")  # one-line error naming the option
-    extra = _overrides(fx, fy, eccentricity, model, reading, dt, sets)
+    from .run_cmds import dt_seconds
+
+    dt_s = dt_seconds(dt, steps_per_rev)
+    extra = _overrides(fx, fy, eccentricity, model, reading, steps_per_rev, sets)
     from ..cases import read_case, resolve
     from ..cases.schema import SweepSection
 
     c, base = read_case(case, extra)
-    plan = resolve(c, base)
     sw = c.sweep if c.sweep is not None else SweepSection()
+    omegas = (sweep_speeds(speeds, "--speeds") if speeds is not None
+              else sweep_speeds(sw.speeds, "sweep.speeds", bare="rpm"))
+    if dt_s is not None:
+        w = float(omegas.max())
+        c.integrator.steps_per_revolution = steps_for_dt(
+            dt_s, w, "rk4", dt, f"the sweep's highest speed, {w * 30 / math.pi:.6g} rpm,")
+    plan = resolve(c, base)
     n_dirs = 2 if (direction or sw.direction) == "both" else 1
-    n_speeds = len(sweep_speeds(speeds if speeds is not None else sw.speeds, "sweep.speeds"))
+    n_speeds = len(omegas)
     table = not (quiet or json_out)
     bar = _progress_bar(n_dirs * n_speeds, quiet)
     interactive = not bar.disable
@@ -143,14 +156,15 @@ def _quote(v) -> str:  # a string as TOML
     return '"' + str(v).replace('"', '\\"') + '"'
 
 
-def _overrides(fx, fy, eccentricity, model, reading, dt, sets) -> list[str]:
-    o = []
-    for key, v in (("loads.fx", fx), ("loads.fy", fy), ("unbalance.eccentricity", eccentricity),
-                   ("model.force", model), ("model.reading", reading)):
+def _overrides(fx, fy, eccentricity, model, reading, steps_per_rev, sets) -> list[str]:
+    o = flag_override("loads.fx", fx, "force", "--fx")
+    o += flag_override("loads.fy", fy, "force", "--fy")
+    o += flag_override("unbalance.eccentricity", eccentricity, "length", "--eccentricity")
+    for key, v in (("model.force", model), ("model.reading", reading)):
         if v is not None:
             o.append(f"{key}={_quote(v)}")
-    if dt is not None:
-        o.append(f"integrator.steps_per_revolution={dt}")
+    if steps_per_rev is not None:
+        o.append(f"integrator.steps_per_revolution={steps_per_rev}")
     return o + list(sets or [])
 
 
