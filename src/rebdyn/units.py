@@ -185,6 +185,13 @@ def _suggest(x: float, unit: str, dimension: str) -> str:
     return f"{y:.6g} {unit}"
 
 
+#: the largest size of a user's quantity in SI, and the smallest but 0: beyond
+#: them the computations (squares, norms, inverses) overflow, and no bearing,
+#: rotor or run is that large or small
+MAX_SI = 1e100
+MIN_SI = 1e-100
+
+
 def quantity(value, dimension: str, name: str, *, hint_unit: str | None = None,
              advice: str | None = None) -> float:
     """A user's value of a flag or case key in SI, by the bare-number rule.
@@ -212,6 +219,14 @@ def quantity(value, dimension: str, name: str, *, hint_unit: str | None = None,
     >>> quantity("5 um", "length", "--eccentricity")
     5e-06
     """
+    v = _bare_or_string(value, dimension, name, hint_unit, advice)
+    if not (abs(v) <= MAX_SI and (v == 0.0 or abs(v) >= MIN_SI)):
+        raise InputError(f"{_is(name, value)} invalid: its size must be 0 or from {MIN_SI:g} to "
+                         f"{MAX_SI:g} in SI units ({DIMENSIONS[dimension] or '1'})")
+    return v
+
+
+def _bare_or_string(value, dimension, name, hint_unit, advice) -> float:
     x = bare_number(value)
     if x is None:
         if isinstance(value, bool):

@@ -122,6 +122,31 @@ def test_length_hint(value, hint):
                               f"write {hint}")
 
 
+@pytest.mark.parametrize("value", ["1e300 N", 1e101, "-1e101 kN", "1e-300 N", 5e-324])
+def test_sizes_that_overflow_are_refused(value):
+    """A mass of 1e-300 kg made the stability check invert an infinite matrix
+    (a LinAlgError traceback), a load of 1e300 N hung the static solver."""
+    with pytest.raises(InputError) as err:
+        quantity(value, "force", "loads.fy")
+    assert str(err.value) == (f"loads.fy = {value!r} is invalid: its size must be 0 or from "
+                              "1e-100 to 1e+100 in SI units (N)")
+    assert quantity("1e99 N", "force", "k") == 1e99 and quantity("1e-99 N", "force", "k") == 1e-99
+
+
+def test_a_record_too_large_for_the_memory_is_refused_before_the_run():
+    from rebdyn.cases import resolve
+
+    c, base = read_case("deep-groove-ball-demo", ["speed.shaft='1e10 rpm'",
+                                                  "run.duration='2 ms'", "run.transient=0"])
+    with pytest.raises(InputError) as err:
+        resolve(c, base)
+    # 1e10 rpm x 2 ms = 3.3e5 revolutions of 256 steps, every step saved
+    assert str(err.value) == (
+        "run.duration = '2 ms' would save 8.53e+07 time points at '1e10 rpm' (one every "
+        "2.34e-11 s, run.decimate = 1), more than 10000000: raise run.decimate or "
+        "run.transient, or shorten run.duration")
+
+
 # -- every case key -------------------------------------------------------------------------
 
 #: every quantity key of a case: (a bare value, its SI reading or the exact refusal)

@@ -71,7 +71,7 @@ def _line_search_start(model: BearingModel, W, phi, active, scale):
     t_hi = 1e-7 / reach
     while f(t_hi) <= 0.0:
         t_hi *= 1.5
-        if t_hi > t_max:
+        if not t_hi <= t_max or t_hi == np.inf:  # an overflowing load: t_max = inf
             wedge = model.reaction(np.zeros(5), phi)
             why = (
                 f"; at u = 0 the elements already push on the shaft with {wedge.tolist()} "

@@ -191,6 +191,10 @@ def resolve(case: Case, base: Path | None = None) -> RunPlan:
 
     sp = case.speed
     speed = Speed(sp.si("shaft"), sp.si("end"), sp.si("ramp_time") or 0.0)
+    # RK4 saves every decimate-th step, the others every decimate x (revolution / N)
+    _check_record_size(case, case.run.si("duration") - case.run.si("transient"),
+                       case.run.decimate * 2 * math.pi / speed.maximum
+                       / case.integrator.steps_per_revolution)
     model = build_bearing(case, base, speed.start)
     r = case.rotor
     if r.transverse_inertia is not None:
@@ -236,3 +240,21 @@ def resolve(case: Case, base: Path | None = None) -> RunPlan:
         dt=None if it.method == "rk4" else run.decimate * revolution / it.steps_per_revolution,
     )
     return RunPlan(system, solver, save, run.si("duration"), run.dofs, case)
+
+
+#: the most time points a run may save (of 5 dofs: ~2 GB of states, velocities
+#: and forces); more is refused before the run instead of filling the memory
+MAX_SAVED_POINTS = 10_000_000
+
+
+def _check_record_size(case: Case, window: float, spacing: float) -> None:
+    """Refuse a run that would save more than MAX_SAVED_POINTS time points."""
+    n = window / spacing
+    if n > MAX_SAVED_POINTS:
+        run = case.run
+        raise InputError(
+            f"run.duration = {shown(run.duration)} would save {n:.3g} time points at "
+            f"{case.speed.shaft!r} (one every {spacing:.3g} s, run.decimate = {run.decimate}), "
+            f"more than {MAX_SAVED_POINTS}: raise run.decimate or run.transient, or shorten "
+            "run.duration"
+        )
