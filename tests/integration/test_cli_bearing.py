@@ -81,7 +81,7 @@ def test_bearing_file_spec(tmp_path):
         (("bearing", "NU306ECJ", "--fy", "3 m"), "expected a force"),
         (("bearing", "NU306ECJ", "--fy", "lots"), "--fy"),
         (("bearing", "NU306ECJ", "--fz", "1 kN"), "carries no load in uz"),
-        (("bearing", "NU306ECJ", "--speed", "3 kN"), "expected an angular velocity"),
+        (("bearing", "NU306ECJ", "--speed", "3 kN"), "expected a speed"),
         (("bearing", "NU306ECJ", "--fy", "1 kN", "--plot", "x.gif"), "suffix"),
         (("bearing", "missing-file.toml"), "does not exist"),
     ],

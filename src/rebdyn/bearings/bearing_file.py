@@ -69,7 +69,7 @@ from .geometry import Crowning, CylindricalRollerBearing, Material
 
 __all__ = ["bearing_from_mapping", "load_bearing_file", "bearing_to_toml", "pydantic_error"]
 
-Num = float | int | str
+Num = Any  # a number (SI) or a unit string, checked by to_si (no union names in messages)
 
 
 class _Strict(BaseModel):
