@@ -134,12 +134,12 @@ def test_sizes_that_overflow_are_refused(value):
 
 
 def test_a_record_too_large_for_the_memory_is_refused_before_the_run():
-    from rebdyn.cases import resolve
+    from rebdyn.cases.loader import check_record_size
 
     c, base = read_case("deep-groove-ball-demo", ["speed.shaft='1e10 rpm'",
                                                   "run.duration='2 ms'", "run.transient=0"])
     with pytest.raises(InputError) as err:
-        resolve(c, base)
+        check_record_size(c)
     # 1e10 rpm x 2 ms = 3.3e5 revolutions of 256 steps, every step saved
     assert str(err.value) == (
         "run.duration = '2 ms' would save 8.53e+07 time points at '1e10 rpm' (one every "

@@ -28,6 +28,7 @@ __all__ = [
     "apply_overrides",
     "RunPlan",
     "resolve",
+    "check_record_size",
 ]
 
 
@@ -191,10 +192,6 @@ def resolve(case: Case, base: Path | None = None) -> RunPlan:
 
     sp = case.speed
     speed = Speed(sp.si("shaft"), sp.si("end"), sp.si("ramp_time") or 0.0)
-    # RK4 saves every decimate-th step, the others every decimate x (revolution / N)
-    _check_record_size(case, case.run.si("duration") - case.run.si("transient"),
-                       case.run.decimate * 2 * math.pi / speed.maximum
-                       / case.integrator.steps_per_revolution)
     model = build_bearing(case, base, speed.start)
     r = case.rotor
     if r.transverse_inertia is not None:
@@ -247,11 +244,15 @@ def resolve(case: Case, base: Path | None = None) -> RunPlan:
 MAX_SAVED_POINTS = 10_000_000
 
 
-def _check_record_size(case: Case, window: float, spacing: float) -> None:
-    """Refuse a run that would save more than MAX_SAVED_POINTS time points."""
-    n = window / spacing
+def check_record_size(case: Case) -> None:
+    """Refuse a run (``rebdyn run``) that would save more than MAX_SAVED_POINTS
+    time points: RK4 saves every decimate-th step of a revolution / N at the
+    highest speed, the others every decimate x (revolution / N)."""
+    run, sp = case.run, case.speed
+    w = max(sp.si("shaft"), sp.si("end") or 0.0)
+    spacing = run.decimate * 2 * math.pi / w / case.integrator.steps_per_revolution
+    n = (run.si("duration") - run.si("transient")) / spacing
     if n > MAX_SAVED_POINTS:
-        run = case.run
         raise InputError(
             f"run.duration = {shown(run.duration)} would save {n:.3g} time points at "
             f"{case.speed.shaft!r} (one every {spacing:.3g} s, run.decimate = {run.decimate}), "

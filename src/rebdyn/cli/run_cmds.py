@@ -131,6 +131,9 @@ def run_cmd(
         w = max(sp.si("shaft"), sp.si("end") or 0.0)
         c.integrator.steps_per_revolution = steps_for_dt(
             dt_s, w, c.integrator.method, dt, f"{w * 30 / math.pi:.6g} rpm")
+    from ..cases.loader import check_record_size
+
+    check_record_size(c)
     with _RunProgress(quiet) as bar:
         bar.stage("building the system")
         plan = resolve(c, base)
