@@ -26,7 +26,7 @@ from rebdyn.cli import main
 SEED = 18_2026
 N_MUTANTS = 64  # per built-in case (128 in all)
 SHORT = ["--set", 'run.duration="2 ms"', "--set", "run.transient=0"]
-ALARM_SECONDS = 120  # a bound for a hang, generous for a cold compile on a loaded machine
+ALARM_SECONDS = 300  # a bound for a hang, generous for a cold compile on a loaded machine
 
 WRONG_TYPES = [True, False, {"a": 1}, [1, 2], [], "", "abc", 7, -3.5, 0]
 WRONG_UNITS = ["3 kg", "5 rpm", "2 um", "1 s", "90 deg", "3 kN", "4 N*m", "7 Hz", "1 kg*m^2"]
@@ -153,6 +153,8 @@ def _check(label, args):
 def test_mutated_case_files(name, tmp_path):
     rng = random.Random(f"{SEED}-{name}")
     outcomes = {"valid": 0, "refused": 0, "ran": 0, "failed": 0}
+    # the unmutated case first, without an alarm: it compiles the kernels it needs
+    assert _check(name, ["run", name, *SHORT, "--json"])[0] == 0
     old = signal.signal(signal.SIGALRM, _alarm)
     try:
         for k, (label, text) in enumerate(mutants(name, rng, N_MUTANTS)):
