@@ -82,7 +82,7 @@ def test_bearing_file_spec(tmp_path):
         (("bearing", "NU306ECJ", "--fy", "3 m"), "expected a force"),
         (("bearing", "NU306ECJ", "--fy", "lots"), "--fy"),
         (("bearing", "NU306ECJ", "--fz", "1 kN"), "carries no load in uz"),
-        (("bearing", "NU306ECJ", "--speed", "3 kN"), "expected an angular velocity"),
+        (("bearing", "NU306ECJ", "--speed", "3 kN"), "expected a speed"),
         (("bearing", "NU306ECJ", "--fy", "1 kN", "--plot", "x.gif"), "suffix"),
         (("bearing", "missing-file.toml"), "does not exist"),
         # issue 19: a thrust against an angular-contact bearing was a ValueError traceback
@@ -129,7 +129,8 @@ def test_bearing_table_csv_points_to_case_files(tmp_path):
 
 
 # 'number unit', or a bare '-' where a value has no meaning (Eq. 7 per axis off the axes)
-_CELL = re.compile(r"(?<= )(-?\d[\d.]*(?:e[-+]\d+)?|inf|-)(?: (N m/urad|N/um|N m|N|urad|um))?(?= |$)")
+_CELL = re.compile(r"(?<= )(-?\d[\d.]*(?:e[-+]\d+)?|inf|-)"
+                   r"(?: (N m/urad|N/um|N m|N|urad|um))?(?= |$)")
 
 
 def _table_rows(stdout: str) -> dict[str, list[tuple[float, str]]]:

@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import typer
@@ -31,7 +30,8 @@ def plot_cmd(
     out: str = typer.Option(
         None, help="Figure file (.png, .svg, .pdf); default RESULT-KIND.png beside the result."
     ),
-    fmax: float = typer.Option(None, help="Highest frequency shown (spectrum, waterfall), Hz."),
+    fmax_text: str = typer.Option(None, "--fmax", help="Highest frequency shown (spectrum, "
+                                  "waterfall), e.g. '3 kHz' (a bare number: Hz)."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors."),
 ) -> None:
     """Plot a run, a sweep or a study result, axes in engineering units.
@@ -49,10 +49,12 @@ def plot_cmd(
         raise InputError(f"--out {out!r} is invalid: a figure file ends in "
                          f"{', '.join(FIGURE_FORMATS)}")
     from ..atomic import check_destination
+    from ..units import quantity
 
     check_destination(out, "--out")  # a folder, or a folder that cannot hold it
-    if fmax is not None and not (math.isfinite(fmax) and fmax > 0):
-        raise InputError(f"--fmax {fmax!r} is invalid: it must be a frequency > 0 Hz")
+    fmax = None if fmax_text is None else quantity(fmax_text, "frequency", "--fmax")
+    if fmax is not None and not fmax > 0:
+        raise InputError(f"--fmax {fmax_text!r} is invalid: it must be a frequency > 0 Hz")
     ds = _load(result)
     from ..plotting.results import result_figure, result_type
 
