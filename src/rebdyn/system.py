@@ -218,8 +218,16 @@ def dof_count(system: System, dofs: str) -> int:
             )
         return 2
     if dofs == "auto":
-        return 2 if system.planar_ok else 5
+        # planar only when both the loads and the static state are: a bearing that
+        # couples radial to axial or tilt motion needs all five coordinates
+        return 2 if system.planar_ok and _planar_static(system) else 5
     raise InputError(f"dofs = {dofs!r} is unknown: use 'planar', 'all' or 'auto'")
+
+
+def _planar_static(system: System) -> bool:
+    """The static state has no axial or tilt displacement (below 1e-12, the
+    tolerance :func:`rebdyn.simulation.initial_state` drops as round-off)."""
+    return bool(np.max(np.abs(system.u_static[2:])) < 1e-12)
 
 
 class Packed(NamedTuple):

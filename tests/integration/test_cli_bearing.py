@@ -117,7 +117,8 @@ def test_debug_shows_traceback():
 @pytest.mark.parametrize("angle", ["nan", "inf", "-inf", "1e400", "2e6"])
 def test_bearing_cage_angle_not_finite(angle):
     res = rebdyn("bearing", "NU306ECJ", "--fy", "2 kN", "--cage-angle", angle)
-    assert_one_line_error(res, f"--cage-angle '{angle}' is invalid: the cage angle must be finite")
+    assert_one_line_error(res, f"--cage-angle '{angle}' is invalid: ")
+    assert "must be finite" in res.stderr
 
 
 def test_bearing_table_csv_points_to_case_files(tmp_path):

@@ -18,7 +18,7 @@ import xarray as xr
 
 from .cli_helpers import assert_one_line_error, rebdyn
 
-SHORT_RUN = ("--duration", "0.01 s", "--transient", "0.005 s", "--dt", "128")
+SHORT_RUN = ("--duration", "0.01 s", "--transient", "0.005 s", "--steps-per-rev", "128")
 
 TINY_STUDY = """
 [case]
@@ -264,20 +264,22 @@ def test_scipy_run_counts_its_steps(tmp_path):
     assert f"{sp['steps']} steps in" in text
 
 
-def test_dofs_auto_says_what_it_chose_and_the_advice_works(tmp_path):
-    """7205 B (angular contact) under the demo's radial load: dofs = 'auto'
-    picks planar from the loads, the static state then has axial and tilt
-    values. Before: "dofs = 'planar' needs zero axial ..." though the user
-    never chose planar; now the line says what auto chose, why, the values,
-    and how to run it (which then works)."""
+def test_dofs_auto_on_an_angular_contact_bearing(tmp_path):
+    """7205 B (angular contact) in the ball demo. Before: dofs = 'auto' picked
+    planar from the radial-only loads and then met a static state with axial
+    and tilt values ("dofs = 'planar' needs zero axial ..."), though the user
+    never chose planar. Now a radial load alone is refused as under-constrained
+    (one line, the remedy named), and with the axial load the bearing needs,
+    auto runs all five coordinates."""
     args = ("run", "deep-groove-ball-demo", "--set", 'bearing.designation="7205 B"',
             "--duration", "0.004 s", "--transient", "0.002 s", "--quiet")
     res = rebdyn(*args, cwd=tmp_path)
-    assert_one_line_error(res, "dofs = 'auto' chose 'planar' (ux, uy only) because the loads")
-    assert "7205 B" in res.stderr and "uz = " in res.stderr and "theta_x = " in res.stderr
-    assert "--set run.dofs=all" in res.stderr
-    ok = rebdyn(*args, "--set", "run.dofs=all", cwd=tmp_path)
+    assert_one_line_error(res, "a single angular-contact bearing (7205 B) has no unique position")
+    assert "Wz (--fz, loads.fz)" in res.stderr
+    ok = rebdyn(*args[:-1], "--set", "loads.fz=300 N", "--json", cwd=tmp_path)
     assert ok.returncode == 0, ok.stderr
+    steady = json.loads(ok.stdout)["steady"]
+    assert steady["dof"] == ["ux", "uy", "uz", "theta_x", "theta_y"]
 
 
 def test_sweep_of_one_speed_says_one_speed(tmp_path):

@@ -7,7 +7,7 @@ import pytest
 from .cli_helpers import rebdyn
 
 RAMP = ("--set", "speed.end=20000 rpm", "--set", "speed.ramp_time=0.02 s",
-        "--transient", "0 s", "--dt", "128")
+        "--transient", "0 s", "--steps-per-rev", "128")
 
 
 def _svg_texts(path) -> list[str]:

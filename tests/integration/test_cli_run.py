@@ -83,8 +83,11 @@ def test_case_commands(tmp_path):
         (("run", "wang-zhu-2019", "--steps-per-rev", "4"), "steps_per_revolution"),
         (("run", "wang-zhu-2019", "--dt", "256"), "--steps-per-rev 256"),
         (("run", "wang-zhu-2019", "--eccentricity", "5"), "write '5 um'"),
+        (("run", "wang-zhu-2019", "--model", "restoring", "--dt", "1 us", "--integrator",
+          "adaptive"), "chooses its own step"),
+        # the step reading with an adaptive integrator: refused before any compilation
         (("run", "wang-zhu-2019", "--dt", "1 us", "--integrator", "adaptive"),
-         "chooses its own step"),
+         "not supported by the adaptive Dormand-Prince integrator"),
     ],
 )
 def test_run_bad_input(tmp_path, args, fragment):
