@@ -18,7 +18,7 @@ def test_run_json_summary():
     assert 35e-6 < st["mean"][1] < 45e-6  # paper, Fig. 10: about 38 um
     f = out["frequencies"]
     assert f["fs"] == pytest.approx(11000 / 60)
-    assert f["fb"] / f["fs"] == pytest.approx(4.3252, rel=1e-4)  # spec section 7
+    assert f["fb"] / f["fs"] == pytest.approx(4.3252, rel=1e-4)  # docs/bearing-model.md, fb = Z fc
     for key in ("bearing_force", "unbalance_force"):
         assert set(out[key]) == {"min", "mean", "max"} and len(out[key]["mean"]) == 5
     assert out["bearing_force"]["mean"][1] == pytest.approx(3000, rel=0.2)

@@ -31,7 +31,7 @@ def test_nu306_matches_table_1(nu306):
     assert b.outer_raceway_diameter == pytest.approx(62.5e-3)
     assert (b.bore, b.outer_diameter, b.width) == pytest.approx((30e-3, 72e-3, 19e-3))
     assert b.clearance == pytest.approx(60e-6)
-    # roller mass quoted in bearing-physics.md: about 9.7 g
+    # roller mass quoted in docs/bearing-model.md: about 9.7 g
     assert b.element_mass == pytest.approx(9.7e-3, rel=0.01)
 
 

@@ -169,7 +169,7 @@ def test_single_roller_closed_form(nu306):
 def test_centrifugal_outer_equals_inner_plus_fc(nu306):
     speed = 50000 * 2 * math.pi / 60
     m = build_model(nu306, speed=speed)
-    # Fc = 1/2 m_e dm wc^2; about 1 kN at 50000 rpm (bearing-physics.md)
+    # Fc = 1/2 m_e dm wc^2; about 1 kN at 50000 rpm (docs/bearing-model.md)
     wc = nu306.cage_ratio() * speed
     fc = 0.5 * nu306.element_mass * nu306.pitch_diameter * wc**2
     assert m.centrifugal_force == pytest.approx(fc)

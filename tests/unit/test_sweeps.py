@@ -44,7 +44,7 @@ def test_dataset_layout(both, tmp_path):
         assert ds[v].attrs["units"] in ("m", "Hz"), v
     assert (ds["failed"].values == 0).all()
     assert np.all((ds["mean_uy"].values > 35e-6) & (ds["mean_uy"].values < 45e-6))
-    # fb = Z fc: 4.3252 fs for the NU306 ECJ (spec section 7)
+    # fb = Z fc: 4.3252 fs for the NU306 ECJ (docs/bearing-model.md)
     np.testing.assert_allclose(ds["fb"].values / ds["fs"].values, 4.3252, rtol=1e-4)
     case = tomllib.loads(ds.attrs["case_toml"])
     assert case["sweep"]["speeds"] == "20000:30000:3" and case["sweep"]["direction"] == "both"

@@ -17,7 +17,7 @@ signature (packed integer and float parameter arrays, no Python objects):
 - ``q``  (Z,)  output: load on each element's inner contact, N;
 - returns the number of loaded elements.
 
-Roller model (ISO/TS 16281:2008 slices; see ``bearing-physics.md``)::
+Roller model (ISO/TS 16281:2008 slices; see ``docs/bearing-model.md``)::
 
     delta_jk = (ux + z_k thy) cos psi_j + (uy - z_k thx) sin psi_j - Gr/2 - 2 p(z_k)
     g_jk     = [cos psi_j, sin psi_j, 0, -z_k sin psi_j, z_k cos psi_j]

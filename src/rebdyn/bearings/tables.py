@@ -6,8 +6,8 @@ direction, ``F_par(r, rel)``, and optionally the component perpendicular to
 it (towards +90 deg), ``F_perp(r, rel)`` (0 when absent). ``rel`` is the
 position of element 0 relative to the displacement direction,
 ``rel = (phi - atan2(uy, ux)) mod (2 pi / Z)``: ``rel = 0`` puts an element on
-the displacement line (the paper's "starting position", ``wang-zhu-2019.md``
-sections 3 and 7). By the rotational symmetry of a radial bearing this
+the displacement line (the paper's "starting position", ``docs/tables.md``
+and ``docs/bearing-model.md``). By the rotational symmetry of a radial bearing this
 determines the reaction for every ``(ux, uy, phi)``.
 
 :func:`load_table` reads such a table from CSV (layout in ``docs/tables.md``)

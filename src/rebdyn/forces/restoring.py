@@ -1,11 +1,11 @@
 """Direct nonlinear restoring-force model: ``Fb = Wb(u(t), phi(t))``.
 
 The bearing reaction of the quasi-static model (Hertz/ISO 16281 contacts
-summed over the rolling elements, ``bearing-physics.md``) evaluated at the
+summed over the rolling elements, ``docs/bearing-model.md``) evaluated at the
 current displacement and cage angle, as in Sunnersjö (1978), Fukata et al.
 (1985), Tiwari et al. (2000) and Harsha (2005). The reference model against
 which the Wang & Zhu (Eqs. 17-18) and time-varying stiffness (Eqs. 35-37)
-models are judged (spec, section 6).
+models are judged (``docs/dynamics.md``).
 """
 
 from __future__ import annotations

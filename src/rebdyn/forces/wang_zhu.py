@@ -1,6 +1,6 @@
 """Wang & Zhu bearing-force model (Eqs. 17-18) in two readings.
 
-``step`` reading (default, spec section 4)::
+``step`` reading (default; ``docs/dynamics.md``, "Equations and our readings")::
 
     Fb(s) = Wb(u(s), phi(s)) + k~(u(s), phi(s)) (u - u(s-1))          (Eqs. 17-18)
 

@@ -32,6 +32,10 @@ __all__ = ["Point", "Bifurcation", "Branch", "continue_orbits", "switch_period_d
 
 @dataclass
 class Point:
+    """One periodic orbit on a branch: parameter ``lam``, initial state ``x0``,
+    period (s), Floquet multipliers and monodromy matrix, and its stability
+    (every multiplier inside the unit circle)."""
+
     lam: float
     x0: np.ndarray
     period: float
@@ -42,6 +46,10 @@ class Point:
 
 @dataclass
 class Bifurcation:
+    """A loss of stability between two points of a branch: ``kind`` (fold,
+    period-doubling or neimark-sacker), the parameter, the index of the point
+    after the crossing and the state there."""
+
     kind: str
     lam: float
     index: int  # the point after the crossing
@@ -50,6 +58,10 @@ class Bifurcation:
 
 @dataclass
 class Branch:
+    """A continued branch: its points and bifurcations, the period order
+    (1, or n for a subharmonic branch), why it stopped (``status``) and the
+    accepted and rejected continuation steps."""
+
     points: list = dc_field(default_factory=list)
     bifurcations: list = dc_field(default_factory=list)
     order: int = 1
