@@ -126,3 +126,22 @@ def test_angular_contact_axial_preload_force():
         assert np.all(np.isfinite(ds.u.values))
         ptp.append(np.ptp(ds.u.values[:, :2], axis=0))
     assert np.all(ptp[1] < 0.01 * ptp[0])
+
+
+def test_bound_failure_beyond_a_wide_bound_keeps_the_models_own_cause():
+    """A run that leaves the default bound (100 deflection scales) is a runaway:
+    the hint names the bound as rebdyn's own and then the force model's own
+    likely cause (here the time-varying model's jump at contact), not a
+    generic one."""
+    from rebdyn.integrate._common import failure
+    from rebdyn.system import state_bounds
+
+    s = paper_case(11000, 3000.0, 5e-6, force="time-varying-stiffness",
+                   reference_load=[0.0, 3000.0, 0.0, 0.0, 0.0])
+    bound = state_bounds(s, 100.0)
+    x = np.array([1.05 * bound[0], 3e-5, 10.0, 0.0])
+    msg = str(failure(s, 2, 0.01, x, 2, dt=1e-6, omega=1e3, bound=bound))
+    cause = msg.split("likely cause: ", 1)[1]
+    assert cause.startswith("the time-varying model as written (Fb = Lambda Khat u) jumps by "
+                            "Khat u0 at contact; try shifted=True")
+    assert "past rebdyn's own bound, 100 x max(|Gr|, D/2000) = 6e-05 m" in cause

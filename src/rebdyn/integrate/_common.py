@@ -63,28 +63,32 @@ def refuse_step_reading(system: System, solver_name: str) -> None:
         raise step_reading_refusal(solver_name)
 
 
-def _bound_cause(system: System, u, bound) -> str:
-    """Status 2: the displacement passed a bound that rebdyn set itself."""
+def _bound_cause(system: System, u, bound, physical: str) -> str:
+    """Status 2: the displacement passed a bound that rebdyn set itself; beyond
+    a tight bound, ``physical`` (the model's own likely cause) follows."""
     from ..bearings.quasi_static import deflection_scale
 
     scale = deflection_scale(system.bearing)
-    ratio = float(np.max(np.abs(u) / np.maximum(bound[:len(u)], 1e-300))) if len(u) else 0.0
     factor = float(bound[0]) / scale if scale > 0 else float("nan")
     text = (f"the displacement passed the bound rebdyn sets itself, {factor:.4g} x the "
             f"deflection scale max(|Gr|, D/2000) = {scale:.4g} m")
     if factor < 20.0:
         return text + ("; that bound is tight for any motion: raise bound_factor "
                        "(simulate(..., bound_factor=...), 100 by default)")
-    return text + (f" ({ratio:.3g} x the bound now): a bearing has failed long before, so the "
-                   "motion grows without limit at these conditions (unstable), or the step "
-                   "is too coarse for it")
+    # far beyond any bearing's working range: the model's own cause, kept short
+    return f"{physical} (past rebdyn's own bound, {factor:.4g} x max(|Gr|, D/2000) = {scale:.4g} m)"
 
 
 def _likely_cause(system: System, status: int, dt, omega, u=None, bound=None) -> str:
+    physical = _physical_cause(system, status, dt, omega)
+    if status == 2 and bound is not None and u is not None:
+        return _bound_cause(system, u, bound, physical)
+    return physical
+
+
+def _physical_cause(system: System, status: int, dt, omega) -> str:
     ws = system.speed.maximum
     m = system.rotor.mass
-    if status == 2 and bound is not None and u is not None:
-        return _bound_cause(system, u, bound)
     if status == 3:
         return "the tolerance is too tight for the force model's non-smoothness, or max_steps low"
     if dt is not None and omega and dt * omega > 2.8:
