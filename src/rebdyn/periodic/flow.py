@@ -19,6 +19,22 @@ from numba import njit
 __all__ = ["flow", "flow_fd_monodromy", "flow_states"]
 
 
+@njit(cache=True, inline="always")
+def _jac_times(J, phi, a, P, Ps, out):
+    """``out = J (phi + a P)`` in place (``Ps`` scratch; ``a = 0`` gives ``J phi``):
+    no temporary array per stage (the state is small, plain loops beat BLAS)."""
+    n = phi.shape[0]
+    for i in range(n):
+        for j in range(n):
+            Ps[i, j] = phi[i, j] + a * P[i, j]
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += J[i, k] * Ps[k, j]
+            out[i, j] = acc
+
+
 @njit(cache=False)
 def _flow_var(f, jac, p, t0, x0, span, nsteps, want_phi):
     n = x0.shape[0]
@@ -41,29 +57,29 @@ def _flow_var(f, jac, p, t0, x0, span, nsteps, want_phi):
         f(t, x, p, k1)
         if want_phi:
             jac(t, x, p, J)
-            P1[:, :] = J @ phi
+            _jac_times(J, phi, 0.0, phi, Ps, P1)
         for i in range(n):
             xs[i] = x[i] + 0.5 * h * k1[i]
         f(t + 0.5 * h, xs, p, k2)
         if want_phi:
             jac(t + 0.5 * h, xs, p, J)
-            Ps[:, :] = phi + 0.5 * h * P1
-            P2[:, :] = J @ Ps
+            _jac_times(J, phi, 0.5 * h, P1, Ps, P2)
         for i in range(n):
             xs[i] = x[i] + 0.5 * h * k2[i]
         f(t + 0.5 * h, xs, p, k3)
         if want_phi:
             jac(t + 0.5 * h, xs, p, J)
-            Ps[:, :] = phi + 0.5 * h * P2
-            P3[:, :] = J @ Ps
+            _jac_times(J, phi, 0.5 * h, P2, Ps, P3)
         for i in range(n):
             xs[i] = x[i] + h * k3[i]
         f(t + h, xs, p, k4)
         if want_phi:
             jac(t + h, xs, p, J)
-            Ps[:, :] = phi + h * P3
-            P4[:, :] = J @ Ps
-            phi[:, :] = phi + (h / 6.0) * (P1 + 2.0 * P2 + 2.0 * P3 + P4)
+            _jac_times(J, phi, h, P3, Ps, P4)
+            for i in range(n):
+                for j in range(n):
+                    phi[i, j] += (h / 6.0) * (P1[i, j] + 2.0 * P2[i, j] + 2.0 * P3[i, j]
+                                              + P4[i, j])
         for i in range(n):
             x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         if not np.all(np.isfinite(x)):
