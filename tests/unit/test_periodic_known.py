@@ -22,7 +22,11 @@ from rebdyn.periodic.flow import flow_states
 def test_linear_oscillator_multipliers_and_amplitude(zeta, w, W):
     """Multipliers exp(lambda T), lambda = -zeta w +- i w sqrt(1 - zeta^2); amplitude
     F / sqrt((w^2 - W^2)^2 + (2 zeta w W)^2)."""
-    fld = ex.linear_oscillator(zeta, w, 1.0, W, steps=800)
+    # RK4's phase error over a period is ~ N (w h)^5 / 120 with h = T / N: enough steps
+    # that it stays below 1e-8 for every w T drawn (w = 3, W = 0.5 needed ~2800; 800
+    # steps gave an error of 1e-6 there, the size of the tolerance)
+    wT = w * 2.0 * math.pi / W
+    fld = ex.linear_oscillator(zeta, w, 1.0, W, steps=max(800, math.ceil(40.0 * wT**1.25)))
     o = shoot(fld, np.zeros(2))
     lam = complex(-zeta * w, w * math.sqrt(1 - zeta * zeta))
     exact = np.exp(lam * fld.period)
