@@ -77,14 +77,21 @@ def spec(fid: int) -> ForceSpec:
 
 
 def force_begin_step(fm, kind, ipar, fpar, u5, phi, hist, K2, q):  # pragma: no cover
+    """Compiled only: force model ``fm``'s start-of-step hook (``ForceSpec.begin``)
+    at ``u5``, ``phi``, writing its history and ``K2``, ``q``; nothing for a model
+    without one. A literal ``fm`` inlines that model's hook alone."""
     raise NotImplementedError("compiled code only")
 
 
 def force_has_begin(fm):  # pragma: no cover
+    """Compiled only: whether force model ``fm`` has a start-of-step hook
+    (a compile-time constant for a literal ``fm``)."""
     raise NotImplementedError("compiled code only")
 
 
 def force_end_step(fm, x, ndof, hist):  # pragma: no cover
+    """Compiled only: force model ``fm``'s end-of-step hook (``ForceSpec.end``) on
+    the accepted state ``x``, updating ``hist``; nothing for a model without one."""
     raise NotImplementedError("compiled code only")
 
 

@@ -140,36 +140,44 @@ def _literal(mid) -> int | None:
     return mid.literal_value if isinstance(mid, types.IntegerLiteral) else None
 
 
-# Pure-Python stubs: only their compiled overloads are ever called.
+# Pure-Python stubs: only their compiled overloads (below) are ever called.
 def model_make_work(mid, par):  # pragma: no cover
+    """Compiled: the scratch arrays the kernels of model ``mid`` work in."""
     raise NotImplementedError("compiled code only")
 
 
 def model_rhs(mid, t, x, dx, par, work):  # pragma: no cover
+    """Compiled: ``dx = X(x, t)`` of model ``mid``; the forces of ``x`` stay in ``work``."""
     raise NotImplementedError("compiled code only")
 
 
 def model_begin_step(mid, t, x, par, work):  # pragma: no cover
+    """Compiled: model ``mid``'s hook at the start of an accepted step at ``(t, x)``."""
     raise NotImplementedError("compiled code only")
 
 
 def model_end_step(mid, x, par, work):  # pragma: no cover
+    """Compiled: model ``mid``'s hook at the end of an accepted step (state ``x``)."""
     raise NotImplementedError("compiled code only")
 
 
 def model_check(mid, x, par):  # pragma: no cover
+    """Compiled: the status of state ``x`` (0 ok, 1 not finite, 2 beyond the model's bounds)."""
     raise NotImplementedError("compiled code only")
 
 
 def model_record(mid, par, work, k, out_F, out_Fe):  # pragma: no cover
+    """Compiled: writes row ``k`` of the saved forces ``out_F``, ``out_Fe`` from ``work``."""
     raise NotImplementedError("compiled code only")
 
 
 def model_progress(mid, par, t):  # pragma: no cover
+    """Compiled: notes the simulated time ``t`` reached (progress display)."""
     raise NotImplementedError("compiled code only")
 
 
 def model_state_size(mid):  # pragma: no cover
+    """Compiled: the length of model ``mid``'s state, a compile-time constant."""
     raise NotImplementedError("compiled code only")
 
 
