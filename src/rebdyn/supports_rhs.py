@@ -351,14 +351,16 @@ def supported_kernels(force: int, supports: int, ndof: int):
     model id still keys the compiled loop by them). ``rhs`` and its helpers are
     not ``inline="always"``: inlined at Numba's IR level into the core's
     overloads, their loops raise NumbaIRAssumptionWarning (measured: no
-    difference in the step's time)."""
+    difference in the step's time). The id's coordinate field is the system's
+    ``n`` (rotor and housing coordinates, :func:`model_id`), so the state's
+    length ``2 n`` is a constant of the compiled loop."""
     from .forces.restoring import FM_RESTORING
     from .integrate.model import Kernels
 
     if force != FM_RESTORING:
         raise KeyError(f"the supported rotor runs the restoring force model (id "
                        f"{FM_RESTORING}), not id {force}")
-    return Kernels(make_work, rhs, begin_step, end_step, check, record, progress)
+    return Kernels(make_work, rhs, begin_step, end_step, check, record, progress, 2 * ndof)
 
 
 def model_id(par) -> int:

@@ -89,6 +89,26 @@ def test_a_registered_force_model_runs_rk4_against_the_closed_form():
     np.testing.assert_allclose(ds.u.values[:, 1], exact, rtol=0, atol=1e-9 * abs(moved))
 
 
+def test_a_force_kernel_from_outside_the_package_is_never_run_from_the_disk_cache():
+    """The loops' disk cache is keyed by rebdyn's sources only: a loop that inlines
+    a kernel registered from elsewhere (here: this test file) is compiled by a
+    twin entry without a cache, so an edited kernel cannot run stale code."""
+    from numba.core.caching import NullCache
+
+    from rebdyn.integrate._common import _foreign_model, _uncached
+    from rebdyn.integrate.rk4 import rk4_entry
+
+    assert spec(FM_ZERO).foreign
+    assert not any(s.foreign for fid, s in REGISTRY.items() if fid != FM_ZERO)
+    assert _foreign_model(encode(1, FM_ZERO, 1, 2))
+    assert not _foreign_model(encode(1, FM_RESTORING, 1, 2))
+    twin = _uncached(rk4_entry)
+    assert isinstance(twin._cache, NullCache) and not isinstance(rk4_entry._cache, NullCache)
+    assert twin.targetoptions == {k: v for k, v in rk4_entry.targetoptions.items()
+                                  if k != "cache"}
+    assert _uncached(rk4_entry) is twin
+
+
 # --- the paper case, pinned -------------------------------------------------------------
 # Values printed by main at commit 2299ef0 (hand-written entries, before the compiled
 # core): simulate(paper_case(force=F), 0.01, SOLVER, SaveAt(every=64)), last saved

@@ -48,6 +48,19 @@ class ForceSpec:
     begin: Callable | None = None
     end: Callable | None = None
 
+    @property
+    def foreign(self) -> bool:
+        """Whether a kernel of this model is defined outside the ``rebdyn`` package.
+        The disk cache of the loops is keyed by rebdyn's own sources (``docs/core.md``),
+        so a loop that inlines a foreign kernel is compiled afresh in each process
+        instead (``integrate._common.specialised``): an edited kernel is never run
+        from a stale cache."""
+        for k in (self.kernel, self.begin, self.end):
+            mod = getattr(getattr(k, "py_func", k), "__module__", "") if k is not None else ""
+            if k is not None and not (mod == "rebdyn" or mod.startswith("rebdyn.")):
+                return True
+        return False
+
 
 #: Compiled model id -> its spec.
 REGISTRY: dict[int, ForceSpec] = {}

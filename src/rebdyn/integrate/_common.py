@@ -121,8 +121,35 @@ def specialised(entry, args):
     cache) and the seconds that took. Call ``fn(*args)``: calling the dispatcher
     itself with a plain ``int`` would retype the entry on every call (~0.4 s)."""
     t0 = time.perf_counter()
+    if args and type(args[0]) is int and _foreign_model(args[0]):
+        entry = _uncached(entry)
     fn = entry.compile(signature_of(entry, args))
     return fn, time.perf_counter() - t0
+
+
+def _foreign_model(mid: int) -> bool:
+    """Whether model id ``mid`` inlines a force kernel defined outside rebdyn."""
+    from rebdyn.forces.registry import REGISTRY
+    from rebdyn.integrate.model import decode
+
+    s = REGISTRY.get(decode(mid)[1])
+    return s is not None and s.foreign
+
+
+_UNCACHED: dict = {}
+
+
+def _uncached(entry):
+    """A twin of the compiled entry ``entry`` without the disk cache (same options).
+    The cache's key covers rebdyn's sources only, not a force kernel registered from
+    elsewhere (a user's script, a test): its loops are compiled in each process."""
+    twin = _UNCACHED.get(entry)
+    if twin is None:
+        from numba import njit
+
+        opts = {k: v for k, v in entry.targetoptions.items() if k != "cache"}
+        twin = _UNCACHED[entry] = njit(**opts)(entry.py_func)
+    return twin
 
 
 def signature_of(entry, args) -> tuple:
