@@ -1,7 +1,7 @@
 """Flexible rotors from ROSS (docs/flexible.md): matrices read right, Craig-Bampton,
 agreement with ROSS's own modal and unbalance analyses, the rigid limit, bad input.
 
-One ROSS rotor is built per module (``import ross`` takes seconds)."""
+The ROSS rotor and its FlexibleRotor are built once per session (tests/unit/conftest.py)."""
 
 from __future__ import annotations
 
@@ -13,45 +13,35 @@ from hypothesis import strategies as st
 from rebdyn.bearings.linear import LinearBearing
 from rebdyn.errors import InputError
 
-try:
-    from rebdyn.flexible._ross import import_ross
+from .flexible_rotors import (  # noqa: E402
+    CXX,
+    CYY,
+    KXX,
+    KXY,
+    KYX,
+    KYY,
+    UNB,
+    UNB_NODE,
+    import_ross_or_skip,
+)
 
-    rs = import_ross()
-except InputError as exc:  # pragma: no cover - CI installs the flexible extra
-    pytest.skip(f"ROSS does not import here: {exc}", allow_module_level=True)
+rs = import_ross_or_skip()
 
 from rebdyn.flexible import (  # noqa: E402
     FlexibleSystem,
     FlexSupport,
     FlexUnbalance,
     craig_bampton,
-    from_ross,
     from_ross_file,
     from_segments,
 )
 
-KXX, KYY, KXY, KYX, CXX, CYY = 1.0e7, 1.5e7, 2.0e5, -2.0e5, 200.0, 300.0
 STEEL = rs.materials.steel
-UNB_NODE, UNB = 3, 1e-4
-
-
-def _ross_rotor(bearings=True):
-    sh = [rs.ShaftElement(0.1, 0.0, 0.05, material=STEEL, shear_effects=True,
-                          rotary_inertia=True, gyroscopic=True) for _ in range(6)]
-    dk = [rs.DiskElement.from_geometry(n=3, material=STEEL, width=0.07, i_d=0.05, o_d=0.28)]
-    br = [rs.BearingElement(n=n, kxx=KXX, kyy=KYY, kxy=KXY, kyx=KYX, cxx=CXX, cyy=CYY)
-          for n in (0, 6)]
-    return rs.Rotor(sh, dk, br)
 
 
 @pytest.fixture(scope="module")
-def ross_rotor():
-    return _ross_rotor()
-
-
-@pytest.fixture(scope="module")
-def flex(ross_rotor):
-    return from_ross(ross_rotor)
+def flex(ross_flex):
+    return ross_flex
 
 
 def _linear():

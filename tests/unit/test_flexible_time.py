@@ -8,24 +8,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rebdyn.bearings import catalogue
 from rebdyn.bearings.linear import LinearBearing
-from rebdyn.bearings.model import build_model
 from rebdyn.errors import InputError
 from rebdyn.supports import GRAVITY
 
-try:
-    from rebdyn.flexible._ross import import_ross
+from .flexible_rotors import import_ross_or_skip
 
-    rs = import_ross()
-except InputError as exc:  # pragma: no cover - CI installs the flexible extra
-    pytest.skip(f"ROSS does not import here: {exc}", allow_module_level=True)
+import_ross_or_skip()
 
 from rebdyn.flexible import (  # noqa: E402
     FlexibleSystem,
     FlexSupport,
     FlexUnbalance,
-    from_segments,
     simulate,
 )
 from rebdyn.flexible.kernels import support_forces  # noqa: E402
@@ -34,15 +28,8 @@ OMEGA = 400.0  # rad/s, below the first critical (~464 rad/s)
 
 
 @pytest.fixture(scope="module")
-def flex():
-    # a 0.6 m, 50 mm steel shaft with a 32.6 kg disk at the middle, nodes every 0.1 m
-    return from_segments([(0.6, 0.05)], disks=[(3, 32.59, 0.3296, 0.1781)],
-                         elements_per_segment=6)
-
-
-@pytest.fixture(scope="module")
-def rolling():
-    return build_model(catalogue.get("NU205 ECP"))
+def flex(segment_flex):
+    return segment_flex
 
 
 def _linear_system(flex):

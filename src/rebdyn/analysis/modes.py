@@ -37,8 +37,8 @@ from ..assembly import Layout, cycle_averaged_stiffness, static_equilibrium
 from ..errors import InputError
 from ..supports import SupportedRotor
 
-__all__ = ["LinearSystem", "Mode", "linearise", "modes_at", "campbell", "Campbell",
-           "unbalance_response"]
+__all__ = ["LinearSystem", "Mode", "linearise", "modes_at", "campbell", "campbell_from",
+           "Campbell", "unbalance_response"]
 
 
 @dataclass(frozen=True)
@@ -229,8 +229,16 @@ def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = 
     eigenvalues themselves (``refine`` halvings).
     """
     lin = system if isinstance(system, LinearSystem) else linearise(system, cycle_points)
+    return campbell_from(lambda w: modes_at(lin, w), speeds, excitation_lines(lin.system),
+                         refine)
+
+
+def campbell_from(modes_fn, speeds, lines: dict, refine: int = 50) -> Campbell:
+    """:func:`campbell` for any model: ``modes_fn(speed)`` gives its modes (list of
+    :class:`Mode` by increasing frequency), ``lines`` the excitation orders (the flexible
+    rotor's linear analysis shares this, ``rebdyn.flexible.modes``)."""
     s = _speeds(speeds)
-    all_modes = [modes_at(lin, w) for w in s]
+    all_modes = [modes_fn(w) for w in s]
     m = max(len(x) for x in all_modes)
     F = np.full((len(s), m), np.nan)
     Z = np.full((len(s), m), np.nan)
@@ -239,7 +247,6 @@ def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = 
     for i, ms in enumerate(all_modes):
         for k, md in enumerate(ms):
             F[i, k], Z[i, k], Wh[i, k], Kd[i, k] = md.frequency, md.damping_ratio, md.whirl, md.kind
-    lines = excitation_lines(lin.system)
     crit = []
     for name, order in lines.items():
         for k in range(m):
@@ -249,7 +256,7 @@ def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = 
                     continue
                 if g[i] == 0 and i > 0:
                     continue  # counted as the end of the previous interval
-                md = _bisect(lin, k, order, s[i], s[i + 1], g[i], refine)
+                md = _bisect(modes_fn, k, order, s[i], s[i + 1], g[i], refine)
                 if md is not None:
                     crit.append({"line": name, "order": order, "mode": k,
                                  "speed": md.speed, "frequency": md.frequency,
@@ -258,9 +265,9 @@ def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = 
     return Campbell(s, F, Z, Wh, Kd, lines, crit, all_modes)
 
 
-def _bisect(lin, k, order, a, b, ga, refine):
+def _bisect(modes_fn, k, order, a, b, ga, refine):
     def g(w):
-        ms = modes_at(lin, w)
+        ms = modes_fn(w)
         return (ms[k].frequency - order * w / (2 * np.pi), ms[k]) if k < len(ms) else (np.nan,
                                                                                        None)
     if ga == 0:

@@ -64,9 +64,13 @@ class HousingTable(_Strict):
     cyy: Num = 0.0
 
 
-class SupportTable(_Strict):
+class SupportFields(_Strict):
+    """The fields a support has on any rotor: its bearing (exactly one of designation,
+    file, table, definition or linear), clearance, centrifugal loads, cage angle, housing
+    and defects. Rigid rotors place it at ``z`` (:class:`SupportTable`), flexible ones at
+    a ``node`` (:class:`rebdyn.flexible.case.SupportTable`)."""
+
     name: str
-    z: Num
     cage_angle: Num = 0.0
     designation: str | None = None
     file: str | None = None
@@ -77,6 +81,10 @@ class SupportTable(_Strict):
     linear: dict[str, Num] | None = None
     housing: HousingTable | None = None
     defects: list[dict[str, Any]] = []
+
+
+class SupportTable(SupportFields):
+    z: Num
 
 
 class PointTable(_Strict):

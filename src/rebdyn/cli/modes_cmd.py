@@ -58,20 +58,34 @@ def modes_cmd(
     plot: str = typer.Option(None, help="Write the Campbell diagram (FILE.png, .svg, .pdf)."),
     sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
+    shapes: str = typer.Option(None, help="Flexible cases: write the mode shapes along the "
+                               "shaft at the first speed (FILE.png, .svg, .pdf)."),
 ) -> None:
     """Natural frequencies, whirl, mode kinds and critical speeds about the static equilibrium.
 
     Example: rebdyn modes my-rotor.toml --speeds "0:20000:41" --plot campbell.png
     """
-    if plot:
-        from pathlib import Path
+    from pathlib import Path
 
-        from ..errors import InputError
-        from ..plotting.bearing import FIGURE_FORMATS
+    from ..errors import InputError
+    from ..flexible.case import is_flexible_case
+    from ..plotting.bearing import FIGURE_FORMATS
 
-        if Path(plot).suffix.lower() not in FIGURE_FORMATS:
-            raise InputError(f"--plot {plot!r} is invalid: the figure file must end in one of "
+    for key, f in (("--plot", plot), ("--shapes", shapes)):
+        if f and Path(f).suffix.lower() not in FIGURE_FORMATS:
+            raise InputError(f"{key} {f!r} is invalid: the figure file must end in one of "
                              f"{', '.join(FIGURE_FORMATS)}")
+    if is_flexible_case(case):  # docs/flexible.md, "Linear modes"
+        if dofs is not None:
+            raise InputError(f"--dofs {dofs!r} is invalid for a flexible case: its model is "
+                             "lateral (x, y, theta_x, theta_y at every node)")
+        from ..flexible.modes_cli import flexible_modes
+
+        flexible_modes(case, speeds, sets, plot, shapes, json_out)
+        return
+    if shapes:
+        raise InputError(f"--shapes {shapes!r} is invalid here: mode shapes along the shaft are "
+                         "for flexible cases (docs/flexible.md)")
     system, c, eq = modes_data(case, speeds, sets, dofs)
     if plot:
         import matplotlib

@@ -32,6 +32,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
+from ..cases.supports import ModesTable, SupportFields
 from ..errors import InputError
 
 __all__ = ["FlexibleCase", "read_flexible_case", "build_flexible_system", "builtin_flexible",
@@ -65,17 +66,11 @@ class ReductionTable(_Strict):
     cutoff: Num
 
 
-class SupportTable(_Strict):
-    name: str
+class SupportTable(SupportFields):
+    """A support at a node: the fields of a rigid rotor's support
+    (:class:`rebdyn.cases.supports.SupportFields`) with ``node`` instead of ``z``."""
+
     node: int
-    cage_angle: Num = 0.0
-    designation: str | None = None
-    file: str | None = None
-    table: str | None = None
-    definition: dict[str, Any] | None = None
-    clearance: Num | None = None
-    centrifugal: bool = False
-    linear: dict[str, Num] | None = None
 
 
 class LoadsTable(_Strict):
@@ -115,12 +110,25 @@ class FlexibleCase(_Strict):
     unbalance: list[UnbalanceTable] = []
     damping: DampingTable = DampingTable()
     run: RunTable = RunTable()
+    modes: ModesTable = ModesTable()
 
 
 def is_flexible_mapping(data: dict) -> bool:
     """True for a case whose ``[rotor]`` is a ROSS file or shaft segments."""
     rotor = data.get("rotor")
     return isinstance(rotor, dict) and ("ross" in rotor or "segments" in rotor)
+
+
+def is_flexible_case(spec: str) -> bool:
+    """True for a built-in flexible case or a TOML file whose ``[rotor]`` is a ROSS file or
+    shaft segments (``rebdyn modes`` sends those here)."""
+    from ..bearings.bearing_file import read_toml
+
+    if spec in _builtin():
+        return True
+    if not (spec.lower().endswith(".toml") and Path(spec).is_file()):
+        return False
+    return is_flexible_mapping(read_toml(spec, "case file"))
 
 
 def _builtin() -> dict[str, Any]:
@@ -179,19 +187,27 @@ def _rotor(t: RotorTable, base):
 
 def build_flexible_system(case: FlexibleCase, base: Path | None = None):
     """The :class:`~rebdyn.flexible.system.FlexibleSystem` of a case."""
-    from ..cases.supports import SupportTable as RigidSupportTable
     from ..cases.supports import _bearing, _si
+    from ..supports import Housing
     from .system import FlexibleSystem, FlexSupport, FlexUnbalance
 
     rotor = _rotor(case.rotor, base)
     speed = _si(case.run.speed, "rad/s", "run.speed")
     sups = []
     for i, t in enumerate(case.supports):
-        fields = t.model_dump(exclude={"node"})
-        bearing = _bearing(i, RigidSupportTable(z=0.0, **fields), base, speed)
-        rotor.check_node(t.node, f"supports[{i}].node")
+        k = f"supports[{i}]"
+        bearing = _bearing(i, t, base, speed)
+        rotor.check_node(t.node, f"{k}.node")
+        h = None
+        if t.housing is not None:
+            ht = t.housing
+            h = Housing(_si(ht.mass, "kg", f"{k}.housing.mass"),
+                        _si(ht.kxx, "N/m", f"{k}.housing.kxx"),
+                        _si(ht.kyy, "N/m", f"{k}.housing.kyy"),
+                        _si(ht.cxx, "N*s/m", f"{k}.housing.cxx"),
+                        _si(ht.cyy, "N*s/m", f"{k}.housing.cyy"))
         sups.append(FlexSupport(t.name, t.node, bearing,
-                                _si(t.cage_angle, "rad", f"supports[{i}].cage_angle")))
+                                _si(t.cage_angle, "rad", f"{k}.cage_angle"), housing=h))
     unb = [FlexUnbalance(u.node, _si(u.amount, "kg m", f"unbalance[{i}].amount"),
                          _si(u.angle, "rad", f"unbalance[{i}].angle"))
            for i, u in enumerate(case.unbalance)]

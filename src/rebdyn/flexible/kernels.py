@@ -36,8 +36,13 @@ _MAP = np.array([0, 1, 3, 4], dtype=np.int64)  # [x, y, theta_x, theta_y] in the
 @njit(cache=True)
 def support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel,
                    f, J, want_jac, Wrec):
-    """Add ``sum_s S_s^T Wb_s`` to ``f`` (and ``S_s^T Kb_s S_s`` to ``J`` when ``want_jac``);
-    ``Wrec[s, :2]`` gets the bearing's (Fx, Fy). Returns the number of failed evaluations."""
+    """Add ``sum_s L_s^T Wb_s`` to ``f`` (and ``L_s^T Kb_s L_s`` to ``J`` when ``want_jac``);
+    ``Wrec[s, :2]`` gets the bearing's (Fx, Fy). Returns the number of failed evaluations.
+
+    ``sidx[s, :4]`` are the coordinates of support ``s``'s shaft ``[x, y, theta_x, theta_y]``
+    in ``p``, ``sidx[s, 4:]`` those of its housing (the outer ring's ``[x, y]``; -1 without a
+    housing, and always for the tilts): the bearing sees the shaft minus the housing,
+    ``d_s = L_s p`` (Eq. F4 of ``docs/flexible.md``), and the housing carries ``-Wb_s``."""
     ns = kinds.shape[0]
     u = np.zeros(5)
     W = np.zeros(5)
@@ -47,6 +52,8 @@ def support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, 
         q = np.zeros(max(nel[s], 1))
         for k in range(4):
             u[_MAP[k]] = p[sidx[s, k]]
+            if sidx[s, 4 + k] >= 0:
+                u[_MAP[k]] -= p[sidx[s, 4 + k]]
         u[2] = 0.0
         phi = cage0[s] + ratio[s] * theta
         n = bearing_eval(kinds[s], ipar[ioff[s]:ioff[s + 1]], fpar[foff[s]:foff[s + 1]], u, phi,
@@ -54,10 +61,21 @@ def support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, 
         if n < 0 or not (math.isfinite(W[0]) and math.isfinite(W[1])):
             bad += 1
         for a in range(4):
+            ha = sidx[s, 4 + a]
             f[sidx[s, a]] += W[_MAP[a]]
+            if ha >= 0:
+                f[ha] -= W[_MAP[a]]
             if want_jac:
                 for b in range(4):
-                    J[sidx[s, a], sidx[s, b]] += K[_MAP[a], _MAP[b]]
+                    kab = K[_MAP[a], _MAP[b]]
+                    hb = sidx[s, 4 + b]
+                    J[sidx[s, a], sidx[s, b]] += kab
+                    if hb >= 0:
+                        J[sidx[s, a], hb] -= kab
+                    if ha >= 0:
+                        J[ha, sidx[s, b]] -= kab
+                        if hb >= 0:
+                            J[ha, hb] += kab
         Wrec[s, 0] = W[0]
         Wrec[s, 1] = W[1]
     return bad

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["runup_figure"]
+__all__ = ["runup_figure", "mode_shapes_figure"]
 
 
 def _per_revolution(theta, v):
@@ -57,4 +57,50 @@ def runup_figure(ds, path, node: str = "disk0"):
     suffix = "." + str(path).rsplit(".", 1)[-1]
     with atomic_path(path, suffix=suffix) as tmp:
         fig.savefig(tmp, dpi=110, format=suffix[1:])
+    plt.close(fig)
+
+
+def mode_shapes_figure(system, modes, path):
+    """Write the mode shapes along the shaft: for each mode, the real x and y deflections
+    at the nodes (phase and scale: the largest component +1,
+    :func:`rebdyn.flexible.modes.shapes_along`) against the axial position, supports as
+    triangles and disks as bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..plotting.bearing import save_figure
+    from .modes import shapes_along
+
+    k = max(len(modes), 1)
+    cols = 2 if k > 1 else 1
+    rows = (k + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 2.4 * rows), squeeze=False,
+                             sharex=True)
+    nodes = system.rotor.nodes
+    for j, m in enumerate(modes):
+        ax = axes[j // cols][j % cols]
+        z, x, y = shapes_along(system, m)
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        ax.plot(1e3 * z, x, "-o", ms=3, label="x")
+        ax.plot(1e3 * z, y, "--s", ms=3, label="y")
+        for s in system.supports:
+            ax.plot(1e3 * nodes[s.node], -1.15, "^", color="k", ms=7)
+        for d in system.rotor.disk_nodes:
+            ax.axvline(1e3 * nodes[d], color="C3", lw=3, alpha=0.3)
+        ax.set_ylim(-1.3, 1.2)
+        ax.set_title(f"mode {j + 1}: {m.frequency:.1f} Hz, {m.whirl} {m.kind}", fontsize=9)
+        ax.grid(alpha=0.3)
+        if j == 0:
+            ax.legend(fontsize=7, loc="upper right")
+    for j in range(len(modes), rows * cols):
+        axes[j // cols][j % cols].axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("axial position (mm)")
+    speed = modes[0].speed * 30 / np.pi if modes else 0.0
+    fig.suptitle(f"mode shapes at {speed:.0f} rpm (supports: triangles, disks: bars)",
+                 fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, path)
     plt.close(fig)

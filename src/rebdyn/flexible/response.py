@@ -28,6 +28,28 @@ __all__ = ["simulate", "RK4_BOUND"]
 RK4_BOUND = 2.0
 
 
+def check_centrifugal(system: FlexibleSystem, w0: float, w1: float) -> None:
+    """One line when a rolling support's bearing carries centrifugal element loads
+    (``BearingModel.speed > 0``) at a speed the run does not hold: under a run-up
+    (``w0 != w1``), or at a constant speed other than the bearing's. The compiled loop
+    keeps one bearing model per support; its centrifugal loads ``m_e d_m w_c^2 / 2`` belong
+    to one speed (as the rigid ``[[supports]]`` run refuses them: docs/dynamics.md)."""
+    for s in system.supports:
+        ws = float(getattr(s.bearing, "speed", 0.0))
+        if s.linear or ws <= 0.0:
+            continue
+        if w0 != w1:
+            raise InputError(
+                f"support {s.name!r}: centrifugal = true is invalid in a run-up ({w0:.6g} -> "
+                f"{w1:.6g} rad/s): its element loads are built at one speed ({ws:.6g} rad/s); "
+                "run at a constant speed or without centrifugal loads")
+        if abs(w0 - ws) > 1e-9 * max(ws, 1.0):
+            raise InputError(
+                f"support {s.name!r}: the bearing's centrifugal loads are built at {ws:.6g} "
+                f"rad/s but the run is at {w0:.6g} rad/s: build it at the run's speed "
+                "(BearingModel.with_speed)")
+
+
 def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: float | None = None,
              method: str = "rk4", dt: float | None = None, every: int = 1,
              tol: float = 1e-10, max_iter: int = 30, start: str = "equilibrium") -> xr.Dataset:
@@ -53,6 +75,7 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
     wdot = (w1 - float(speed)) / float(t_end)
     if start not in ("equilibrium", "zero"):
         raise InputError(f"start = {start!r} is unknown: use 'equilibrium' or 'zero'")
+    check_centrifugal(system, float(speed), w1)
     p0, tang = system.static_equilibrium()
     if start == "zero":
         p0 = np.zeros_like(p0)
@@ -113,6 +136,13 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
     ds["x"].attrs["units"] = ds["y"].attrs["units"] = "m"
     ds["bearing_fx"].attrs["units"] = ds["bearing_fy"].attrs["units"] = "N"
     ds["speed"].attrs["units"] = "rad/s"
+    hs = system.housings
+    if hs:
+        hx = system.hidx[hs, 0]
+        ds["housing_x"] = (("time", "housing"), P[:, hx])
+        ds["housing_y"] = (("time", "housing"), P[:, hx + 1])
+        ds = ds.assign_coords(housing=[system.supports[i].name for i in hs])
+        ds["housing_x"].attrs["units"] = ds["housing_y"].attrs["units"] = "m"
     if not np.all(np.isfinite(P)):
         raise ComputationError("the flexible rotor's integration gave non-finite values")
     return ds

@@ -20,7 +20,7 @@ import numpy as np
 from ..bearings.linear import LinearBearing
 from ..bearings.model import BearingModel
 from ..errors import ComputationError, InputError
-from ..supports import GRAVITY
+from ..supports import GRAVITY, Housing
 from .model import FlexibleRotor
 from .reduction import craig_bampton
 
@@ -38,10 +38,16 @@ class FlexSupport:
     node: int
     bearing: object
     cage_angle: float = 0.0
+    #: a mass on springs and dampers to ground in x and y carrying the outer ring
+    housing: Housing | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise InputError(f"support name = {self.name!r} is invalid: give a non-empty string")
+        if self.housing is not None and not isinstance(self.housing, Housing):
+            raise InputError(f"support {self.name!r} housing of type "
+                             f"{type(self.housing).__name__} is invalid: give a "
+                             "rebdyn.supports.Housing")
         if not isinstance(self.bearing, BearingModel | LinearBearing):
             raise InputError(f"support {self.name!r} bearing of type "
                              f"{type(self.bearing).__name__} is invalid: give a BearingModel "
@@ -134,45 +140,129 @@ class FlexibleSystem:
             self.probes.setdefault(f"disk{j}", d)
         for k, v in (probes or {}).items():
             self.probes[k] = rotor.check_node(v, f"probe {k!r} node")
+        self.alpha, self.beta, self.zeta = float(alpha), float(beta), float(zeta)
         self.red = craig_bampton(rotor, nodes, cutoff)
         red = self.red
         # reduced coordinates of each support's x, y, theta_x, theta_y
         self.sidx = np.array([[red.boundary_index(4 * s.node + k) for k in range(4)]
                               for s in self.supports], dtype=np.int64)
-        nr = red.nr
-        C = red.C + alpha * red.M + beta * red.K
+        # housings: two coordinates (x, y) each after the Craig-Bampton ones (Eq. F4)
+        nr0 = red.nr
+        self.hidx = np.full((len(self.supports), 4), -1, dtype=np.int64)
+        j = nr0
+        for i, s in enumerate(self.supports):
+            if s.housing is not None:
+                self.hidx[i, :2] = (j, j + 1)
+                j += 2
+        nr = self.nr = j
+        self.T = np.zeros((rotor.n, nr))
+        self.T[:, :nr0] = red.T
+        M = np.zeros((nr, nr))
+        M[:nr0, :nr0] = red.M
+        K = np.zeros((nr, nr))
+        K[:nr0, :nr0] = red.K
+        C = np.zeros((nr, nr))
+        C[:nr0, :nr0] = red.C + alpha * red.M + beta * red.K
+        G = np.zeros((nr, nr))
+        G[:nr0, :nr0] = red.G
         nb = red.nb
         for i, w in enumerate(red.modal_frequencies):
             C[nb + i, nb + i] += 2.0 * zeta * w * red.M[nb + i, nb + i]
-        Ks = np.zeros((nr, nr))
-        for s, ix in zip(self.supports, self.sidx, strict=True):
-            if s.linear:
-                Ks[np.ix_(ix, ix)] += s.bearing.stiffness[np.ix_(LAT5, LAT5)]
-                C[np.ix_(ix, ix)] += s.bearing.damping[np.ix_(LAT5, LAT5)]
-        self.K_lin = red.K + Ks
-        self.C = C
-        self.G = red.G
-        self.M = red.M
         f = np.zeros(rotor.n)
         if self.gravity:
             R = rotor.rigid_modes(0.0)
             f = -GRAVITY * (rotor.M @ R[:, 1])
-        self.F_static = red.T.T @ f
+        F = self.T.T @ f
+        for s, h in zip(self.supports, self.hidx, strict=True):
+            if s.housing is not None:
+                hx = h[:2]
+                M[hx, hx] += s.housing.mass
+                K[np.ix_(hx, hx)] += s.housing.stiffness
+                C[np.ix_(hx, hx)] += s.housing.damping
+                if self.gravity:
+                    F[hx[1]] -= GRAVITY * s.housing.mass
+        for i, s in enumerate(self.supports):
+            if s.linear:
+                L = self.placer(i)
+                K += L.T @ s.bearing.stiffness[np.ix_(LAT5, LAT5)] @ L
+                C += L.T @ s.bearing.damping[np.ix_(LAT5, LAT5)] @ L
+        self.K_lin = K
+        self.C = C
+        self.G = G
+        self.M = M
+        self.F_static = F
 
     # ---- linear analysis -------------------------------------------------------------------
+    @property
+    def housings(self) -> list[int]:
+        """Indices of the supports with a housing."""
+        return [i for i, s in enumerate(self.supports) if s.housing is not None]
+
+    def placer(self, i: int, full: bool = False) -> np.ndarray:
+        """``L_s`` (4, nr): support ``i``'s bearing displacement ``[x, y, theta_x, theta_y]``
+        from ``p``, the shaft's minus its housing's (Eq. F4); ``full``: from the full model's
+        DOFs followed by the housings' (:meth:`full_matrices`)."""
+        if full:
+            n = self.rotor.n
+            L = np.zeros((4, n + 2 * len(self.housings)))
+            L[np.arange(4), 4 * self.supports[i].node + np.arange(4)] = 1.0
+            if self.supports[i].housing is not None:
+                j = n + 2 * self.housings.index(i)
+                L[0, j] = L[1, j + 1] = -1.0
+            return L
+        L = np.zeros((4, self.nr))
+        L[np.arange(4), self.sidx[i]] = 1.0
+        for k in range(2):
+            if self.hidx[i, k] >= 0:
+                L[k, self.hidx[i, k]] = -1.0
+        return L
+
     def node_rows(self, node: int) -> np.ndarray:
         """Rows of ``T`` giving the node's x and y from ``p`` (2, nr)."""
-        return self.red.T[[4 * node, 4 * node + 1]]
+        return self.T[[4 * node, 4 * node + 1]]
 
     def tangent(self, per_support=None) -> np.ndarray:
         """``K_lin`` plus the 5 x 5 stiffness of each rolling support (``per_support``: list
-        with None for linear ones)."""
+        with None for linear ones), placed by ``L_s^T Kb L_s``."""
         K = self.K_lin.copy()
-        for s, ix, Kb in zip(self.supports, self.sidx, per_support or [None] * len(self.sidx),
-                             strict=True):
+        for i, (s, Kb) in enumerate(zip(self.supports, per_support or [None] * len(self.sidx),
+                                        strict=True)):
             if Kb is not None and not s.linear:
-                K[np.ix_(ix, ix)] += np.asarray(Kb)[np.ix_(LAT5, LAT5)]
+                L = self.placer(i)
+                K += L.T @ np.asarray(Kb)[np.ix_(LAT5, LAT5)] @ L
         return K
+
+    def full_matrices(self, per_support=None):
+        """``(M, K, C, G)`` of the unreduced model on the same supports and housings (the
+        rotor's DOFs, then two per housing): the shaft's ``C``, Rayleigh ``alpha M + beta
+        K`` of the shaft, the supports' and housings' damping; no modal ``zeta`` (it is
+        defined on the fixed-interface modes only)."""
+        rotor = self.rotor
+        n = rotor.n
+        N = n + 2 * len(self.housings)
+        M = np.zeros((N, N))
+        K = np.zeros((N, N))
+        C = np.zeros((N, N))
+        G = np.zeros((N, N))
+        M[:n, :n] = rotor.M
+        K[:n, :n] = rotor.K
+        C[:n, :n] = rotor.C + self.alpha * rotor.M + self.beta * rotor.K
+        G[:n, :n] = rotor.G
+        for j, i in enumerate(self.housings):
+            h = self.supports[i].housing
+            hx = np.array([n + 2 * j, n + 2 * j + 1])
+            M[hx, hx] = h.mass
+            K[np.ix_(hx, hx)] += h.stiffness
+            C[np.ix_(hx, hx)] += h.damping
+        for i, (s, Kb) in enumerate(zip(self.supports, per_support or [None] * len(self.sidx),
+                                        strict=True)):
+            L = self.placer(i, full=True)
+            k5 = s.bearing.stiffness if s.linear else Kb
+            if k5 is not None:
+                K += L.T @ np.asarray(k5)[np.ix_(LAT5, LAT5)] @ L
+            if s.linear:
+                C += L.T @ s.bearing.damping[np.ix_(LAT5, LAT5)] @ L
+        return M, K, C, G
 
     def eigenvalues(self, speed: float, per_support=None) -> np.ndarray:
         """Eigenvalues of the reduced state matrix at ``speed`` (rad/s), positive imaginary
@@ -183,16 +273,9 @@ class FlexibleSystem:
         """``(reduced, full)`` undamped natural frequencies ``|lambda|`` (rad/s) at ``speed``
         with gyroscopic terms, of the Craig-Bampton model and of the full finite-element
         model on the same support stiffness: what the reduction costs."""
-        rotor = self.rotor
-        K = rotor.K.copy()
-        for s, Kb in zip(self.supports, per_support or [None] * len(self.supports),
-                         strict=True):
-            k5 = s.bearing.stiffness if s.linear else Kb
-            if k5 is not None:
-                ix = 4 * s.node + np.arange(4)
-                K[np.ix_(ix, ix)] += np.asarray(k5)[np.ix_(LAT5, LAT5)]
+        M, K, _, G = self.full_matrices(per_support)
         red = np.abs(_eig(self.M, self.tangent(per_support), speed * self.G))
-        full = np.abs(_eig(rotor.M, K, speed * rotor.G))
+        full = np.abs(_eig(M, K, speed * G))
         return red, full
 
     def natural_frequencies(self, speed: float, per_support=None) -> np.ndarray:
@@ -228,7 +311,8 @@ class FlexibleSystem:
         foff = np.concatenate([[0], np.cumsum([len(a) for a in fp])]).astype(np.int64)
         ipar = np.concatenate(ip) if ip else np.zeros(0, dtype=np.int64)
         fpar = np.concatenate(fp) if fp else np.zeros(0)
-        sidx = self.sidx[rol] if rol else np.zeros((0, 4), dtype=np.int64)
+        both = np.concatenate([self.sidx, self.hidx], axis=1)
+        sidx = both[rol] if rol else np.zeros((0, 8), dtype=np.int64)
         ratio = np.array([self.supports[i].bearing.cage_ratio for i in rol], dtype=float)
         cage0 = np.array([self.supports[i].cage_angle for i in rol], dtype=float)
         nel = np.array([self.supports[i].bearing.elements for i in rol], dtype=np.int64)
@@ -277,14 +361,19 @@ class FlexibleSystem:
             raise ComputationError(f"static equilibrium of the flexible rotor did not converge: "
                                    f"residual {np.linalg.norm(r):.3g} N")
         tang = []
-        for s, ix in zip(self.supports, self.sidx, strict=True):
+        for i, s in enumerate(self.supports):
             if s.linear:
                 tang.append(None)
             else:
-                u = np.zeros(5)
-                u[LAT5] = p[ix]
-                tang.append(s.bearing.jacobian(u, s.cage_angle))
+                tang.append(s.bearing.jacobian(self.support_displacement(p, i), s.cage_angle))
         return p, tang
+
+    def support_displacement(self, p, i: int) -> np.ndarray:
+        """The bearing displacement (5,) of support ``i`` at state ``p``: ``L_s p`` in
+        ``[x, y, 0, theta_x, theta_y]``."""
+        u = np.zeros(5)
+        u[LAT5] = self.placer(i) @ p
+        return u
 
     def highest_frequency(self, per_support=None, speed: float = 0.0) -> float:
         """Largest ``|lambda|`` of the reduced state matrix (``M``, ``C + speed G`` and ``K``

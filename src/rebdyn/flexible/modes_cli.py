@@ -1,0 +1,89 @@
+"""``rebdyn modes`` on a flexible case (``docs/flexible.md``, "Linear modes"): the same
+output and ``--json`` layout as for a rigid ``[[supports]]`` case (``docs/supports.md``),
+plus the node of each support and ``--shapes``, the mode shapes along the shaft."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["flexible_modes_data", "flexible_modes", "to_json"]
+
+DEFAULT_SPEEDS = "0:20000:41"
+
+
+def flexible_modes_data(case: str, speeds: str | None = None, sets=None):
+    """``(FlexibleSystem, FlexLinear, Campbell)`` of a flexible case; speeds in rpm
+    ``START:STOP:COUNT`` (default: the case's ``[modes] speeds``)."""
+    from ..cases.supports import parse_modes_speeds
+    from .case import build_flexible_system, read_flexible_case
+    from .modes import campbell, linearise
+
+    c, base = read_flexible_case(case, sets)
+    system = build_flexible_system(c, base)
+    spec = c.modes.speeds if speeds is None else speeds
+    w = parse_modes_speeds(spec, "--speeds" if speeds is not None else "modes.speeds")
+    lin = linearise(system)
+    return system, lin, campbell(lin, w)
+
+
+def to_json(system, lin, c) -> dict:
+    """The rigid ``rebdyn modes --json`` object with each support's ``node`` (its ``z`` is
+    the node's axial position), SI."""
+    nodes = system.rotor.nodes
+    return {
+        "static": {"supports": [
+            {"name": s.name, "node": s.node, "z": float(nodes[s.node]),
+             "reaction": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
+            for i, s in enumerate(system.supports)]},
+        "speeds": c.speeds.tolist(),
+        "modes": [m.to_dict() for ms in c.modes for m in ms],
+        "critical_speeds": c.critical_speeds,
+    }
+
+
+def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_out=False,
+                   count: int = 6) -> None:
+    """Print (or ``--json``) the modes and critical speeds; write the figures asked for."""
+    from ..cli.common import print_json
+
+    system, lin, c = flexible_modes_data(case, speeds, sets)
+    if plot or shapes:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..plotting.bearing import save_figure
+        from ..plotting.modes import plot_campbell
+        from .plots import mode_shapes_figure
+
+        if plot:
+            top = 1.15 * max((m.frequency for m in c.modes[-1][:count]), default=1.0)
+            ax = plot_campbell(c, max_frequency=top)
+            save_figure(ax.figure, plot)
+            plt.close(ax.figure)
+        if shapes:
+            mode_shapes_figure(system, c.modes[0][:count], shapes)
+    if json_out:
+        print_json(to_json(system, lin, c))
+        return
+    nodes = system.rotor.nodes
+    print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, {len(system.supports)} "
+          "supports):")
+    for i, s in enumerate(system.supports):
+        W = lin.reactions[i]
+        print(f"  {s.name:>12s}  node {s.node:3d} (z = {nodes[s.node] * 1e3:8.2f} mm)  "
+              f"Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N")
+    print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
+    for m in c.modes[0][:max(count, 1)]:
+        print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+    if c.critical_speeds:
+        print("critical speeds:")
+        for x in c.critical_speeds:
+            print(f"  {x['speed'] * 30 / math.pi:10.0f} rpm  {x['line']:>10s}  "
+                  f"{x['frequency']:9.2f} Hz  {x['whirl']} {x['kind']}")
+    else:
+        print("no critical speed in the speed range")
+    for f in (plot, shapes):
+        if f:
+            print(f"wrote {f}")

@@ -1,0 +1,190 @@
+"""Linear modes of flexible rotors (docs/flexible.md, "Linear modes"): against ROSS's
+``run_modal`` and ``run_campbell`` on the same rotor and bearing coefficients, the reduced
+model against the full one, the forward/backward split, critical speeds, housings
+(a two-mass closed form), ``rebdyn modes`` on a flexible case."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rebdyn.bearings.linear import LinearBearing
+from rebdyn.errors import InputError
+
+from .flexible_rotors import CXX, CYY, KXX, KXY, KYX, KYY, import_ross_or_skip
+
+import_ross_or_skip()
+
+from rebdyn.flexible import FlexibleSystem, FlexSupport, from_segments  # noqa: E402
+from rebdyn.flexible.modes import campbell, linearise, modes_at  # noqa: E402
+from rebdyn.supports import Housing  # noqa: E402
+
+
+def _linear():
+    return LinearBearing(np.array([[KXX, KXY], [KYX, KYY]]), np.diag([CXX, CYY]))
+
+
+def _lin(flex, cutoff, **kw):
+    sup = [FlexSupport("A", 0, _linear()), FlexSupport("B", 6, _linear())]
+    return linearise(FlexibleSystem(flex, sup, cutoff, **kw))
+
+
+def _ross_sorted(res, k=6):
+    o = np.argsort(res.wn)[:k]
+    return o
+
+
+@pytest.mark.parametrize("speed", [0.0, 600.0, 1200.0])
+def test_modes_match_ross_run_modal(ross_rotor, ross_flex, speed):
+    """Damped frequencies and damping ratios of the first six modes within 0.5 % of ROSS's
+    ``run_modal`` (measured: <= 0.12 % and 0.35 %), and the same whirl wherever ROSS calls
+    a mode Forward or Backward (it says Mixed when the nodes disagree)."""
+    res = ross_rotor.run_modal(speed, num_modes=16)
+    o = _ross_sorted(res)
+    ours = modes_at(_lin(ross_flex, 4 * res.wn[o][-1]), speed)[:6]
+    np.testing.assert_allclose([2 * np.pi * m.frequency for m in ours], res.wd[o], rtol=5e-3)
+    np.testing.assert_allclose([m.damping_ratio for m in ours], res.damping_ratio[o],
+                               rtol=5e-3)
+    rw = res.whirl_direction()[o]
+    checked = 0
+    for m, w in zip(ours, rw, strict=True):
+        if w in ("Forward", "Backward"):
+            assert m.whirl == w.lower()
+            checked += 1
+    assert checked >= 4
+
+
+def test_campbell_matches_ross_run_campbell(ross_rotor, ross_flex):
+    """``run_campbell``'s ``wd`` at four speeds: the first six within 0.5 %, and the
+    whirl of each split pair: the rising branch forward, the falling one backward."""
+    speeds = np.array([0.0, 400.0, 800.0, 1600.0])
+    rc = ross_rotor.run_campbell(speeds, frequencies=6)
+    c = campbell(_lin(ross_flex, 20000.0), speeds)
+    ours = 2 * np.pi * c.frequencies[:, :6]
+    np.testing.assert_allclose(ours, rc.wd, rtol=5e-3)
+    # ROSS's whirl_values: 0 forward, 1 backward, 0.5 mixed
+    for i in range(1, len(speeds)):
+        for k in range(6):
+            v = rc.whirl_values[i, k]
+            if v in (0.0, 1.0):
+                assert c.whirl[i, k] == ("forward" if v == 0.0 else "backward")
+
+
+def test_forward_rises_and_backward_falls_with_speed(ross_flex):
+    """The gyroscopic split: over 0 -> 1500 rad/s, each pair's forward branch (conical and
+    bending pairs, where the split is large) rises and its backward branch falls; at rest
+    the isotropic rotor's repeated pair is rotated to one forward, one backward."""
+    iso = LinearBearing(np.diag([KXX, KXX]), np.diag([CXX, CXX]))
+    sysm = FlexibleSystem(ross_flex, [FlexSupport("A", 0, iso), FlexSupport("B", 6, iso)],
+                          20000.0)
+    lin = linearise(sysm)
+    m0 = modes_at(lin, 0.0)[:6]
+    assert sorted(m.whirl for m in m0[:2]) == ["backward", "forward"]
+    a, b = modes_at(lin, 1400.0)[:6], modes_at(lin, 1500.0)[:6]
+    for k in (2, 3, 4, 5):
+        df = b[k].frequency - a[k].frequency
+        assert a[k].whirl == b[k].whirl
+        assert (df > 0) == (a[k].whirl == "forward"), (k, df, a[k].whirl)
+    assert {m.whirl for m in a[2:4]} == {"forward", "backward"}
+
+
+@settings(max_examples=6, deadline=None)
+@given(cutoff=st.floats(2500.0, 60000.0), speed=st.floats(0.0, 2000.0))
+def test_reduced_modes_follow_the_full_model(ross_flex, cutoff, speed):
+    """The accuracy rule of docs/flexible.md on the damped, gyroscopic modes: those below
+    half the highest kept fixed-interface frequency within 0.5 % of the full model's."""
+    lin = _lin(ross_flex, cutoff)
+    red = modes_at(lin, speed)
+    full = modes_at(lin, speed, model="full")
+    top = 0.5 * lin.system.red.modal_frequencies.max() / (2 * np.pi)
+    low = [m for m in full if m.frequency < top]
+    assert len(low) >= 2
+    for r, f in zip(red, low, strict=False):
+        assert r.frequency == pytest.approx(f.frequency, rel=5e-3)
+        assert r.whirl == f.whirl
+
+
+def test_critical_speed_is_where_the_forward_mode_meets_1x(ross_rotor, ross_flex):
+    """The 1x crossings found by bisection: ROSS's own run_modal at each crossing speed has
+    a mode at that frequency (``wd = speed``) within 0.5 %."""
+    speeds = np.linspace(0.0, 3000.0, 31)
+    c = campbell(_lin(ross_flex, 20000.0), speeds)
+    crit = [x for x in c.critical_speeds if x["line"] == "1x"]
+    assert len(crit) >= 2
+    for x in crit[:3]:
+        w = x["speed"]
+        assert 2 * np.pi * x["frequency"] == pytest.approx(w, rel=1e-9)
+        wd = ross_rotor.run_modal(w, num_modes=16).wd
+        assert np.min(np.abs(wd / w - 1)) <= 5e-3
+
+
+# ---- housings --------------------------------------------------------------------------
+def test_housings_two_mass_closed_form():
+    """A shaft 10^4 times stiffer than steel on bearings ``k1`` in housings ``m2`` on
+    ``k2``: its bounce modes in x are the two-mass chain's, ``det([[2k1 - w^2 m, -2k1],
+    [-2k1, 2(k1 + k2) - 2 w^2 m2]]) = 0`` (to 1e-3), in the reduced and full models."""
+    k1x, k1y, k2, m2 = 4e7, 6e7, 1e7, 3.0
+    stiff = from_segments([(0.6, 0.05)], disks=[(3, 30.0, 0.3, 0.17)], elements_per_segment=6,
+                          young=211e13)
+    lb = LinearBearing(np.diag([k1x, k1y]), np.zeros((2, 2)))
+    h = Housing(m2, k2, k2)
+    sysm = FlexibleSystem(stiff, [FlexSupport("A", 0, lb, housing=h),
+                                  FlexSupport("B", 6, lb, housing=h)], 1e7)
+    m = stiff.mass
+    lin = linearise(sysm)
+    for model in ("reduced", "full"):
+        f = np.array([md.frequency for md in modes_at(lin, 0.0, model=model)]) * 2 * np.pi
+        for k1 in (k1x, k1y):
+            K = np.array([[2 * k1, -2 * k1], [-2 * k1, 2 * (k1 + k2)]])
+            w = np.sqrt(np.linalg.eigvals(np.linalg.solve(np.diag([m, 2 * m2]), K)).real)
+            for wc in w:
+                assert np.min(np.abs(f / wc - 1)) <= 1e-3, (model, k1, wc)
+    kinds = {md.kind for md in modes_at(lin, 0.0)}
+    assert "housing" in kinds and "translational" in kinds
+
+
+def test_centrifugal_bearing_over_a_speed_range_is_one_line(segment_flex, rolling):
+    from rebdyn.flexible.response import simulate
+
+    fast = rolling.with_speed(800.0)
+    sysm = FlexibleSystem(segment_flex, [FlexSupport("A", 0, fast), FlexSupport("B", 6, fast)],
+                          5000.0, gravity=True)
+    with pytest.raises(InputError, match=r"support 'A': centrifugal = true is invalid for "
+                                         r"modes over a speed range") as e:
+        campbell(linearise(sysm), [0.0, 400.0, 800.0])
+    assert "\n" not in str(e.value)
+    with pytest.raises(InputError, match=r"centrifugal = true is invalid in a run-up"):
+        simulate(sysm, 0.01, speed=300.0, speed_end=800.0)
+    with pytest.raises(InputError, match=r"built at 800 rad/s but the run is at 300 rad/s"):
+        simulate(sysm, 0.01, speed=300.0)
+
+
+# ---- the command line --------------------------------------------------------------------
+def test_cli_modes_on_the_builtin_flexible_case(tmp_path, capsys):
+    """``rebdyn modes flexible-rotor --json``: the rigid command's layout (static supports,
+    speeds, modes, critical_speeds) plus each support's node; the first bending pair of
+    docs/flexible.md; the 1x critical speeds; both figures written."""
+    from rebdyn.cli import main
+
+    camp, shapes = tmp_path / "campbell.png", tmp_path / "shapes.png"
+    rc = main(["modes", "flexible-rotor", "--speeds", "0:12000:25", "--json",
+               "--plot", str(camp), "--shapes", str(shapes)])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {"static", "speeds", "modes", "critical_speeds"}
+    sup = out["static"]["supports"]
+    assert [s["node"] for s in sup] == [1, 7]
+    assert sum(s["reaction"][1] for s in sup) < 0  # the bearings hold the rotor up
+    assert len(out["speeds"]) == 25
+    m0 = [m for m in out["modes"] if m["speed"] == 0.0]
+    assert set(m0[0]) == {"speed", "frequency", "damping_ratio", "whirl", "kind"}
+    assert any(x["line"] == "1x" and x["whirl"] == "forward" for x in out["critical_speeds"])
+    assert camp.stat().st_size > 1000 and shapes.stat().st_size > 1000
+    assert main(["modes", "flexible-rotor", "--dofs", "planar"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("rebdyn: error: --dofs 'planar' is invalid for a flexible case")
+    assert "\n" not in err
