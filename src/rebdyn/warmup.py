@@ -7,7 +7,9 @@ model and every integrator that supports it, so that every compiled kernel and
 time-loop entry those runs use (one version per model id, ``docs/core.md``) is
 compiled and written to Numba's cache
 (:data:`rebdyn.numba_cache_dir`, keyed by a hash of rebdyn's sources). A later
-first run then loads the machine code instead of compiling it. What it costs
+first run then loads the machine code instead of compiling it. The flexible
+rotor's loops are primed too, on a synthetic system that needs no ROSS
+(:mod:`rebdyn.flexible.warm`). What it costs
 and what it saves: docs/dynamics.md, "Start-up and compile time".
 
 Each run is a few milliseconds of simulated time: the machine code does not
@@ -174,8 +176,12 @@ def prime(jobs: int | None = None, full: bool = False, report=print) -> float:
             for wave in waves:
                 for t, s in zip(wave, pool.map(run_task, wave), strict=True):
                     report(f"warm-up {t.label()}: {s:.1f} s")
+    # the flexible rotor's loops (docs/flexible.md): a synthetic system, ROSS not needed
+    from .flexible.warm import prime_flexible
+
+    report(f"warm-up flexible rotor: rk4, newmark: {prime_flexible():.1f} s")
     total = time.perf_counter() - t0
-    report(f"warm-up done: {len(todo)} runs in {total:.1f} s, cache {numba_cache_dir}")
+    report(f"warm-up done: {len(todo) + 1} runs in {total:.1f} s, cache {numba_cache_dir}")
     return total
 
 

@@ -153,3 +153,113 @@ def test_last_sample_is_at_t_end_and_rk4_matches_an_adaptive_reference(flex, rol
         assert ds.time.values[-1] == pytest.approx(T, rel=1e-12)
         end = np.array([ds.x.sel(node="disk0").values[-1], ds.y.sel(node="disk0").values[-1]])
         assert np.linalg.norm(end - ref) <= tol * np.linalg.norm(ref)
+
+
+def test_warmup_primes_the_flexible_loops_without_ross():
+    """``rebdyn warmup``'s flexible part (rebdyn.flexible.warm) runs both loops on a synthetic
+    system in a process that never imports ROSS."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from rebdyn.flexible.warm import prime_flexible; prime_flexible(); "
+            "print('ross' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+
+
+def _housed_system(flex, rolling, m2=4.0, k2=2e7):
+    from rebdyn.supports import Housing
+
+    h = Housing(m2, k2, 1.5 * k2, 50.0, 50.0)
+    sup = [FlexSupport("A", 0, rolling, housing=h),
+           FlexSupport("B", 6, rolling, cage_angle=0.1, housing=h)]
+    return FlexibleSystem(flex, sup, 5000.0, gravity=True,
+                          unbalance=[FlexUnbalance(3, 1e-4)], zeta=0.02)
+
+
+def test_housing_springs_carry_the_weight_and_jacobian_is_the_derivative(flex, rolling):
+    """Rolling bearings in housings (Eq. F4): at rest under gravity the housing springs hold
+    rotor and housings, ``sum k_y h_y = -(m + 2 m2) g`` (to 1e-8), and the bearings the
+    rotor, ``sum Fy = -m g``; the compiled Jacobian over shaft and housing coordinates equals
+    central differences of the forces."""
+    m2, k2 = 4.0, 2e7
+    sysm = _housed_system(flex, rolling, m2, k2)
+    ds = simulate(sysm, 1e-4, speed=0.0, method="newmark", dt=1e-5)
+    hy = ds.housing_y.isel(time=0).values
+    assert (1.5 * k2 * hy).sum() == pytest.approx(-(flex.mass + 2 * m2) * GRAVITY, rel=1e-8)
+    assert ds.bearing_fy.isel(time=0).values.sum() == pytest.approx(-flex.mass * GRAVITY,
+                                                                     rel=1e-8)
+    pk, _ = sysm.packed()
+    n = sysm.M.shape[0]
+    p, _ = sysm.static_equilibrium()
+    p = p + np.random.default_rng(5).normal(0.0, 2e-6, n) * (np.arange(n) < 8)
+    idx = np.concatenate([sysm.sidx.ravel(), sysm.hidx[:, :2].ravel()])
+    f = np.zeros(n)
+    J = np.zeros((n, n))
+    W = np.zeros((2, 2))
+    support_forces(p, 0.3, *pk, f, J, True, W)
+    Jfd = np.zeros((n, n))
+    for j in idx:
+        h = 1e-8 if j in sysm.sidx[:, 2:] else 1e-9
+        e = np.zeros(n)
+        e[j] = h
+        fp, fm = np.zeros(n), np.zeros(n)
+        support_forces(p + e, 0.3, *pk, fp, np.zeros((1, 1)), False, W)
+        support_forces(p - e, 0.3, *pk, fm, np.zeros((1, 1)), False, W)
+        Jfd[:, j] = (fp - fm) / (2 * h)
+    np.testing.assert_allclose(J[np.ix_(idx, idx)], Jfd[np.ix_(idx, idx)], rtol=1e-5,
+                               atol=1e-6 * np.abs(J).max())
+
+
+def test_housing_in_a_case_file(tmp_path):
+    """``housing = {...}`` in a flexible support's table builds the housing (SI units)."""
+    from rebdyn.flexible.case import build_flexible_system, read_flexible_case
+
+    case = tmp_path / "c.toml"
+    case.write_text('[rotor]\nsegments = [[0.6, 0.05]]\nelements = 3\n[reduction]\n'
+                    'cutoff = "5000 rad/s"\n[[supports]]\nname = "A"\nnode = 0\n'
+                    'linear = {kxx = 1e7, kyy = 1e7}\n'
+                    'housing = {mass = "3 kg", kxx = "2e7 N/m", kyy = 3e7, cxx = 10}\n'
+                    '[[supports]]\nname = "B"\nnode = 3\nlinear = {kxx = 1e7, kyy = 1e7}\n')
+    sysm = build_flexible_system(*read_flexible_case(str(case)))
+    h = sysm.supports[0].housing
+    assert (h.mass, h.kxx, h.kyy, h.cxx, h.cyy) == (3.0, 2e7, 3e7, 10.0, 0.0)
+    assert sysm.supports[1].housing is None and sysm.housings == [0]
+    assert sysm.M.shape[0] == sysm.red.nr + 2
+
+
+def test_rigid_limit_through_a_time_run(rolling):
+    """A shaft 10^4 times stiffer than steel on the two rolling bearings (clearance,
+    gravity, unbalance, 400 rad/s, 0.02 s from the static equilibrium): the disk's x and y
+    equal the rigid rotor's centre-of-mass motion on the same supports (the `rebdyn run`
+    path of a ``[[supports]]`` case, :func:`rebdyn.supports_run.simulate_supported`, RK4 at
+    1024 steps per revolution) to 1 % of the orbit's size (measured: 0.25 %) and the mean sag
+    to 1e-3 (measured 1e-4)."""
+    from rebdyn.flexible import from_segments
+    from rebdyn.rotor import Disk, shaft_and_disks
+    from rebdyn.supports import Loads, Support, SupportedRotor, UnbalancePlane
+    from rebdyn.supports_run import simulate_supported
+
+    m, ip, id_, w, t_end, u = 32.59, 0.3296, 0.1781, 400.0, 0.02, 1e-4
+    stiff = from_segments([(0.6, 0.05)], disks=[(3, m, ip, id_)], elements_per_segment=6,
+                          young=211e13)
+    fs = FlexibleSystem(stiff, [FlexSupport("A", 0, rolling),
+                                FlexSupport("B", 6, rolling, cage_angle=0.1)], 1e9,
+                        gravity=True, unbalance=[FlexUnbalance(3, u)])
+    dsf = simulate(fs, t_end, speed=w, method="newmark", dt=1e-5)
+    sr = shaft_and_disks(0.6, 0.05, [Disk(0.3, m, ip, id_)])
+    rig = SupportedRotor(sr.rotor, [Support("A", sr.ends[0], rolling),
+                                    Support("B", sr.ends[1], rolling, cage_angle=0.1)],
+                         loads=Loads(gravity=True), dofs="lateral", ends=sr.ends,
+                         unbalance=[UnbalancePlane(0.0, u)])
+    dsr = simulate_supported(rig, t_end, speed=(w, w, 0.0), steps_per_revolution=1024)
+    t = dsf.time.values
+    xf, yf = dsf.x.sel(node="disk0").values, dsf.y.sel(node="disk0").values
+    xr = np.interp(t, dsr.time.values, dsr.u.sel(dof="ux").values)
+    yr = np.interp(t, dsr.time.values, dsr.u.sel(dof="uy").values)
+    size = max(np.ptp(xf), np.ptp(yf))
+    assert size > 1e-6
+    assert np.max(np.abs(xf - xr)) <= 1e-2 * size
+    assert np.max(np.abs(yf - yr)) <= 1e-2 * size
+    assert yf.mean() == pytest.approx(yr.mean(), rel=1e-3)
