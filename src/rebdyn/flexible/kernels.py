@@ -107,8 +107,20 @@ def _accel(t, p, v, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff
     J = np.zeros((1, 1))
     bad = support_forces(p, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, fb, J,
                          False, Wrec)
-    r = F - fb - K @ p - (C + w * G) @ v
-    a[:] = Minv @ r
+    # r = F - fb - K p - (C + w G) v and a = M^-1 r as plain loops: on these small dense
+    # matrices a BLAS call per product and the temporaries of C + w G cost more than the
+    # arithmetic (benchmarks/bench_flexible.py, docs/flexible.md)
+    r = np.empty(n)
+    for i in range(n):
+        acc = F[i] - fb[i]
+        for j in range(n):
+            acc -= K[i, j] * p[j] + (C[i, j] + w * G[i, j]) * v[j]
+        r[i] = acc
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += Minv[i, j] * r[j]
+        a[i] = acc
     return bad
 
 
