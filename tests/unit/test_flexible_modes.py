@@ -41,7 +41,7 @@ def _ross_sorted(res, k=6):
 @pytest.mark.parametrize("speed", [0.0, 600.0, 1200.0])
 def test_modes_match_ross_run_modal(ross_rotor, ross_flex, speed):
     """Damped frequencies and damping ratios of the first six modes within 0.5 % of ROSS's
-    ``run_modal`` (measured: <= 0.12 % and 0.35 %), and the same whirl wherever ROSS calls
+    ``run_modal`` (measured: <= 0.12 % and about 0.4 %), and the same whirl wherever ROSS calls
     a mode Forward or Backward (it says Mixed when the nodes disagree)."""
     res = ross_rotor.run_modal(speed, num_modes=16)
     o = _ross_sorted(res)
