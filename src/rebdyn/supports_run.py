@@ -160,6 +160,9 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
         name = getattr(getattr(s.bearing, "bearing", None), "designation", None)
         if name:
             ds.attrs[f"bearing_{s.name}"] = str(name)
+        alpha = getattr(getattr(s.bearing, "bearing", None), "contact_angle", None)
+        if isinstance(alpha, float):  # the angle of its cage ratio, for the diagnostics
+            ds.attrs[f"contact_angle_{s.name}"] = alpha
     if sampling_rate is not None:
         ta, acc, snr_db = measured_acceleration(out_t, out_x, par, k_meas, snr, noise_seed,
                                                 noise, float(sampling_rate))

@@ -134,7 +134,8 @@ def test_diagnose_table_and_plot(runs, tmp_path):
     res = rebdyn("diagnose", runs["outer"], "--plot", str(png))
     assert res.returncode == 0, res.stderr
     assert "verdict: outer-race" in res.stdout
-    assert "BPFO 107.36" in res.stdout and "rule:" in res.stdout
+    # BPFO 3.5992 fr: the 6205's free contact angle (that of its cage ratio)
+    assert "BPFO 107.80" in res.stdout and "rule:" in res.stdout
     assert png.stat().st_size > 20000
 
 
@@ -193,11 +194,14 @@ def test_diagnose_bad_input(runs, tmp_path, cli):
 def test_bearing_frequencies_json(cli_json):
     out = cli_json("bearing", "6205", "--frequencies", "--speed", "1797rpm")
     fr = 1797 / 60
-    # CWRU multiples (docs/diagnostics.md): BPFI 5.4152, BPFO 3.5848, FTF 0.39828, 2BSF 4.7135
-    assert out["bpfi"] == pytest.approx(5.4152 * fr, rel=1e-4)
-    assert out["bpfo"] == pytest.approx(3.5848 * fr, rel=1e-4)
-    assert out["ftf"] == pytest.approx(0.39828 * fr, rel=1e-4)
-    assert 2 * out["bsf"] == pytest.approx(4.7135 * fr, rel=1e-4)
+    # the free contact angle of the 6205 (10.18 deg, the one of its cage ratio), not the
+    # CWRU table's 0 deg (BPFI 5.4152, BPFO 3.5848, FTF 0.39828, 2BSF 4.7135: docs)
+    b = catalogue.get("6205")
+    assert out["contact_angle"] == pytest.approx(b.contact_angle, rel=1e-12)
+    assert out["ftf"] == pytest.approx(b.cage_ratio() * fr, rel=1e-12)
+    assert out["bpfo"] == pytest.approx(3.59919 * fr, rel=1e-5)
+    assert out["bpfi"] == pytest.approx(5.40081 * fr, rel=1e-5)
+    assert 2 * out["bsf"] == pytest.approx(4.71985 * fr, rel=1e-5)
     bare = cli_json("bearing", "6205", "--frequencies", "--speed", "1797")
     assert bare["bpfo"] == out["bpfo"]
 

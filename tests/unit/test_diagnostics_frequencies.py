@@ -34,7 +34,8 @@ def test_cwru_6205_multiples(geometry):
 def test_catalogue_6205_is_the_cwru_geometry():
     b = catalogue.get("6205")
     assert (b.elements, b.element_diameter, b.pitch_diameter) == (9, 7.94e-3, 39.04e-3)
-    f = characteristic_frequencies(b, 1797 * math.pi / 30)
+    # the CWRU table is for a 0 deg contact angle (the default is the free one, below)
+    f = characteristic_frequencies(b, 1797 * math.pi / 30, contact_angle=0.0)
     ref = frequencies_from_geometry(9, 7.94, 39.04, 1797 / 60)
     for key in ("ftf", "bpfo", "bpfi", "bsf", "bsf2"):
         assert getattr(f, key) == pytest.approx(getattr(ref, key), rel=1e-12)
@@ -77,7 +78,13 @@ def test_cage_ratio_of_the_bearing_model(name):
 
 
 def test_contact_angle_defaults():
-    assert nominal_contact_angle(catalogue.get("6205")) == 0.0
+    b = catalogue.get("6205")
+    # the free contact angle acos(1 - Gr / 2A) of its cage ratio (the kinematics), 10.18 deg
+    assert nominal_contact_angle(b) == b.contact_angle
+    assert math.degrees(b.contact_angle) == pytest.approx(10.18, abs=0.01)
+    f = characteristic_frequencies(b, 2 * math.pi)
+    assert f.ftf == pytest.approx(b.cage_ratio(), rel=1e-12)
+    assert f.bpfo == pytest.approx(3.5992, abs=1e-4)
     acb = catalogue.get("7205 B")
     assert nominal_contact_angle(acb) == pytest.approx(math.radians(40))
     f = characteristic_frequencies(acb, 2 * math.pi)

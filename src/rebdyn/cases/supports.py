@@ -160,6 +160,8 @@ class SupportsCase(_Strict):
     integrator: IntegratorTable = IntegratorTable()
     run: RunTable = RunTable()
     measurement: MeasurementTable | None = None
+    #: a labelled signal-set study (``rebdyn.study.signals``, docs/studies.md)
+    study: dict[str, Any] | None = None
 
     @model_validator(mode="after")
     def _not_empty(self):

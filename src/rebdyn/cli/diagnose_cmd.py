@@ -87,7 +87,10 @@ def diagnose_cmd(
              else run_speed(ds, where))
     if not omega > 0:
         raise InputError(f"--speed {speed!r} is invalid: it must be > 0")
-    freqs = characteristic_frequencies(geom, omega)
+    # the contact angle of the simulated bearing's cage ratio when the run records it
+    alpha = None if spec or sig.support is None else ds.attrs.get(f"contact_angle_{sig.support}")
+    freqs = characteristic_frequencies(geom, omega,
+                                       None if alpha is None else float(alpha))
     need = min_bandwidth(freqs)
     if sig.fs / 4 < need:
         raise InputError(f"the sampling rate of {where}, {sig.fs:.6g} Hz, is too low: the band "

@@ -57,6 +57,15 @@ def study_cmd(
 
         security = Security(tls_ca_file=tls_ca_file, tls_client_cert=tls_cert,
                             tls_client_key=tls_key, require_encryption=True)
+    from ..cases.supports import read_supports_case
+
+    got = read_supports_case(case, list(sets or []))
+    if got is not None:  # a [[supports]] case: a labelled signal set (docs/studies.md)
+        from .signals_cmd import run_signals
+
+        run_signals(*got, out=out, scheduler=scheduler, workers=workers, security=security,
+                    batch=batch, retry_failed=retry_failed, json_out=json_out, quiet=quiet)
+        return
     state = {"last": 0.0}
 
     def progress(p):

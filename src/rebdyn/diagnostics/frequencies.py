@@ -92,16 +92,23 @@ def frequencies_from_geometry(elements: int, element_diameter: float, pitch_diam
 
 
 def nominal_contact_angle(bearing) -> float:
-    """The contact angle the frequencies use by default, rad.
+    """The contact angle the frequencies use by default, rad: the bearing's own
+    ``contact_angle``, the one its cage ratio (:meth:`cage_ratio`, the kinematics of
+    the simulation: element azimuths, defect passes) uses, so that the diagnosed
+    lines fall where the simulated impacts are.
 
-    An angular-contact ball bearing: its nominal contact angle. A deep-groove
-    ball bearing under a radial load: 0 (its free contact angle
-    ``acos(1 - Gr / 2A)`` is reached only when an axial load takes up the play;
-    pass it explicitly for that case). A cylindrical roller bearing: 0.
+    An angular-contact ball bearing: its nominal contact angle. A deep-groove ball
+    bearing: its free contact angle ``acos(1 - Gr / 2A)`` at its radial clearance
+    (10.2 deg for the catalogue's 6205; BPFO 3.5992 fr, not the 0-deg 3.5848 fr of the
+    CWRU table: pass ``contact_angle=0.0`` for that). A cylindrical roller bearing: 0.
+    A geometry without one: 0.
     """
-    if getattr(bearing, "type", "") == "angular-contact-ball":
-        return float(bearing.contact_angle)
-    return 0.0
+    alpha = getattr(bearing, "contact_angle", 0.0)
+    try:
+        alpha = float(alpha)
+    except (TypeError, ValueError):
+        return 0.0
+    return alpha if math.isfinite(alpha) and 0.0 <= alpha < math.pi / 2 else 0.0
 
 
 def characteristic_frequencies(bearing, speed: float,
