@@ -1,0 +1,163 @@
+"""Labelled signal sets (docs/studies.md, "Signal sets"): a tiny study over defect kind x
+seed writes a Zarr store whose labels match the units and whose records are the bits of
+single runs of the same units; a killed study keeps its records and a re-run computes
+only the rest; bad input is one line; `rebdyn diagnose` on a record read back from the
+store gives the verdict of its label."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rebdyn.cases.supports import read_supports_case
+from rebdyn.diagnostics import characteristic_frequencies
+from rebdyn.study import StudyInterrupted
+from rebdyn.study.signal_store import SignalStore, record_dataset, run_signal_study
+from rebdyn.study.signals import plan_signals, unit_case_toml
+from rebdyn.supports_cli import plan_supports
+from rebdyn.supports_run import simulate_supported
+
+from ..integration.cli_helpers import assert_one_line_error, rebdyn_here
+
+SHORT = ["run.duration='0.06 s'", "run.transient='0.01 s'", "measurement.sampling_rate='12 kHz'"]
+GRID = ("study.grid={kind=['outer','inner','none'], width=['0.6 mm'], seed=[1,2], "
+        "speed=['1797 rpm'], load=['1 kN']}")
+
+
+def _plan(*extra):
+    sc, base = read_supports_case("6205-signal-set", [*SHORT, GRID, *extra])
+    return plan_signals(sc, base)
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """Six records (outer, inner, healthy x seeds 1, 2) of 600 samples, in this process."""
+    plan = _plan()
+    path = tmp_path_factory.mktemp("signals") / "set"
+    res = run_signal_study(plan, None, path, workers=0)
+    return plan, path, res
+
+
+def test_labels_match_the_units(tiny):
+    plan, path, res = tiny
+    assert (res.total, res.computed, res.skipped, res.failed) == (6, 6, 0, [])
+    ds = xr.open_zarr(path / "signals.zarr")
+    assert ds.a_housing.shape == (6, 600, 2)
+    assert ds.a_housing.encoding["chunks"] == (1, 600, 2)  # one chunk a record
+    assert list(ds.kind.values) == ["outer", "outer", "inner", "inner", "none", "none"]
+    assert list(ds.seed.values) == [1, 2, 1, 2, 1, 2]
+    np.testing.assert_array_equal(ds.width.values, [6e-4] * 4 + [0.0] * 2)
+    np.testing.assert_allclose(ds.speed.values, 1797 * math.pi / 30, rtol=1e-12)
+    np.testing.assert_array_equal(ds["load"].values, 1000.0)  # ds.load: a method
+    np.testing.assert_array_equal(ds.status.values, 1)
+    f = characteristic_frequencies(plan.geometry, 1797 * math.pi / 30)
+    for key in ("ftf", "bpfo", "bpfi", "bsf", "bsf2"):
+        np.testing.assert_allclose(ds[key].values, getattr(f, key), rtol=1e-12)
+    # of the contact angle of the cage ratio the simulation uses
+    np.testing.assert_allclose(ds.ftf.values, plan.geometry.cage_ratio() * 1797 / 60,
+                               rtol=1e-12)
+    assert ds.attrs["contact_angle"] == plan.geometry.contact_angle
+    np.testing.assert_allclose(np.diff(ds.time.values), 1 / 12000.0, rtol=1e-9)
+    # the step rule of docs/defects.md: <= t_entry / 16 for the spalls, the floor otherwise
+    assert list(ds.steps_per_revolution.values[[0, 4]]) == [3140, 1024]
+
+
+def test_records_are_the_bits_of_single_runs(tiny, tmp_path):
+    plan, path, _ = tiny
+    ds = xr.open_zarr(path / "signals.zarr")
+    for i in (0, 3, 5):  # outer seed 1, inner seed 2, healthy seed 2
+        case = tmp_path / f"unit{i}.toml"
+        case.write_text(unit_case_toml(plan, i))  # `rebdyn run` of this file, in Python
+        sc, base = read_supports_case(str(case))
+        system, opts = plan_supports(sc, base)
+        run = simulate_supported(system, opts.pop("duration"), **opts)
+        a = run.a_housing.values[:600, 0, :]
+        assert np.array_equal(ds.a_housing.values[i], a), i
+    # the records differ from each other (seeds, kinds): no record is a copy
+    a = ds.a_housing.values
+    assert not np.array_equal(a[0], a[1]) and not np.array_equal(a[0], a[2])
+
+
+def test_a_killed_study_resumes_with_the_rest(tiny, tmp_path):
+    plan, full, _ = tiny
+    path = tmp_path / "set"
+    with pytest.raises(StudyInterrupted) as stop:
+        run_signal_study(_plan(), None, path, workers=0, stop_after=2)
+    assert stop.value.recorded == 2
+    ds = xr.open_zarr(path / "signals.zarr")
+    assert list(ds.status.values) == [1, 1, 0, 0, 0, 0]
+    assert np.isnan(ds.a_housing.values[2:]).all()  # not computed: the fill value
+    # a kill while writing the third line: a cut line is not a finished record
+    with open(path / "record.jsonl", "a") as fh:
+        fh.write('{"index": 2, "id": "r0000')
+    again = run_signal_study(_plan(), None, path, workers=0)
+    assert (again.skipped, again.computed) == (2, 4)
+    lines = [json.loads(x) for x in (path / "record.jsonl").read_text().splitlines()[:2]]
+    assert [r["index"] for r in lines] == [0, 1]
+    a = xr.open_zarr(path / "signals.zarr").a_housing.values
+    assert np.array_equal(a, xr.open_zarr(full / "signals.zarr").a_housing.values)
+    done = run_signal_study(_plan(), None, path, workers=0)
+    assert (done.skipped, done.computed) == (6, 0)
+
+
+def test_another_study_on_the_store_is_refused(tiny):
+    from rebdyn.errors import InputError
+
+    _, path, _ = tiny
+    with pytest.raises(InputError, match="holds another study"):
+        SignalStore(path, _plan("measurement.noise='3 m/s^2'"))
+
+
+def test_two_dask_workers_give_the_same_bits(tiny, tmp_path):
+    _, full, _ = tiny
+    res = run_signal_study(_plan(), None, tmp_path / "set", workers=2)
+    assert (res.computed, res.workers) == (6, 2)
+    a = xr.open_zarr(tmp_path / "set" / "signals.zarr").a_housing.values
+    assert np.array_equal(a, xr.open_zarr(full / "signals.zarr").a_housing.values)
+
+
+@pytest.mark.parametrize("grid, fragment", [
+    ("study.grid={kind=['outer'], depth=['1 um']}", "study.grid.depth is unknown"),
+    ("study.grid={kind=[]}", "study.grid.kind = [] is invalid"),
+    ("study.grid={}", "study.grid = {} is invalid"),
+    ("study.grid={kind=['crack']}", "study.grid.kind[0] = 'crack' is invalid"),
+    ("study.grid={width=['-1 mm']}", "study.grid.width[0] = '-1 mm' is invalid"),
+    ("study.grid={seed=[1.5]}", "study.grid.seed[0] = 1.5 is invalid"),
+    ("study.grid={speed=['0 rpm']}", "study.grid.speed[0] = '0 rpm' is invalid"),
+    ("study.frid={seed=[1]}", "study.frid is unknown"),
+])
+def test_bad_grids_are_one_line(grid, fragment, tmp_path):
+    res = rebdyn_here("study", "6205-signal-set", "--set", grid, "--out", str(tmp_path / "s"))
+    assert_one_line_error(res, fragment)
+    assert not (tmp_path / "s").exists()  # refused before the store is made
+
+
+def test_a_supports_case_without_study_is_one_line(tmp_path):
+    res = rebdyn_here("study", "6205-outer-race", "--out", str(tmp_path / "s"))
+    assert_one_line_error(res, "has no [study] table")
+
+
+@pytest.mark.parametrize("kind, verdict", [("outer", "outer-race"), ("none", "none")])
+def test_diagnose_a_record_read_back_from_the_store(kind, verdict, tmp_path):
+    """The 0.3 s records of test_chain.py (its cases shortened), through the store."""
+    sc, base = read_supports_case("6205-signal-set", [
+        "run.duration='0.35 s'", "run.transient='0.05 s'", "measurement.sampling_rate='12 kHz'",
+        f"study.grid={{kind=['{kind}'], width=['0.6 mm'], seed=[1], speed=['1797 rpm'], "
+        "load=['1 kN']}"])
+    res = rebdyn_here("study", "6205-signal-set", "--set", "run.duration='0.35 s'", "--set",
+                      "run.transient='0.05 s'", "--set", "measurement.sampling_rate='12 kHz'",
+                      "--set", f"study.grid={{kind=['{kind}'], width=['0.6 mm'], seed=[1], "
+                      "speed=['1797 rpm'], load=['1 kN']}", "--workers", "0", "--out",
+                      str(tmp_path / "set"))
+    assert res.returncode == 0, res.stderr
+    assert len(plan_signals(sc, base).units) == 1
+    ds = xr.open_zarr(tmp_path / "set" / "signals.zarr")
+    assert str(ds.kind.values[0]) == kind
+    record_dataset(ds, 0).to_netcdf(tmp_path / "r.nc")
+    got = rebdyn_here("diagnose", str(tmp_path / "r.nc"), "--json")
+    assert got.returncode == 0, got.stderr
+    assert json.loads(got.stdout)["verdict"] == verdict
