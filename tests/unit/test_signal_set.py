@@ -161,3 +161,20 @@ def test_diagnose_a_record_read_back_from_the_store(kind, verdict, tmp_path):
     got = rebdyn_here("diagnose", str(tmp_path / "r.nc"), "--json")
     assert got.returncode == 0, got.stderr
     assert json.loads(got.stdout)["verdict"] == verdict
+
+
+def test_a_store_in_use_is_refused_and_a_stale_lock_taken_over(tiny, tmp_path):
+    import os
+
+    from rebdyn.errors import InputError
+
+    _, full, _ = tiny
+    (full / ".lock").write_text(str(os.getpid()))  # a running process holds it
+    try:
+        with pytest.raises(InputError, match="is in use by process"):
+            run_signal_study(_plan(), None, full, workers=0)
+    finally:
+        (full / ".lock").unlink()
+    (full / ".lock").write_text("999999999")  # no such process: a kill left it
+    res = run_signal_study(_plan(), None, full, workers=0)
+    assert (res.skipped, res.computed) == (6, 0) and not (full / ".lock").exists()

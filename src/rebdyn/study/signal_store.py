@@ -48,6 +48,29 @@ ZARR = "signals.zarr"
 RPM = 30.0 / np.pi
 
 
+def _lock(path: Path) -> Path:
+    """Take ``STORE/.lock`` (this process's id) or refuse a store another running
+    process holds; a lock left by a killed process is taken over."""
+    lock = path / ".lock"
+    path.mkdir(parents=True, exist_ok=True)
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                pid = int(lock.read_text().strip() or "0")
+                os.kill(pid, 0)
+            except (ValueError, OSError):  # unreadable, or no such process: stale
+                lock.unlink(missing_ok=True)
+                continue
+            raise InputError(f"store '{path}' is in use by process {pid} (another rebdyn "
+                             "study): wait for it, or give another --out") from None
+        with os.fdopen(fd, "w") as fh:
+            fh.write(str(os.getpid()))
+        return lock
+    raise InputError(f"store '{path}': its lock file {lock} cannot be taken")
+
+
 class SignalStore:
     """Open (or create) the store of a signal-set study; refuse another study's."""
 
@@ -71,14 +94,26 @@ class SignalStore:
                 raise InputError(f"store '{self.path}': {ZARR} is missing: the store is "
                                  "damaged (give another --out, or delete it)")
         else:
-            if self.zarr_path.exists():
-                shutil.rmtree(self.zarr_path)  # created before a kill, study.json never written
+            # left by a kill during the creation (study.json is written last)
+            for stale in [self.zarr_path, *self.path.glob(f".{ZARR}.*.partial")]:
+                if stale.exists():
+                    shutil.rmtree(stale)
             self._create()
             atomic_write_text(meta, json.dumps({
                 "format": SIGNAL_FORMAT, "hash": plan.hash, "units": len(plan.units),
                 "samples": plan.samples, "sampling_rate": plan.fs,
                 "support": plan.support_name}, indent=1) + "\n")
         self._group = None
+        self._end_line()
+
+    def _end_line(self) -> None:
+        """End a line cut by a kill, so that the next record starts a line of its own."""
+        path = self.path / "record.jsonl"
+        if path.exists() and path.stat().st_size:
+            with open(path, "rb+") as fh:
+                fh.seek(-1, os.SEEK_END)
+                if fh.read(1) != b"\n":
+                    fh.write(b"\n")
 
     def _create(self) -> None:
         import dask.array as da
@@ -206,13 +241,24 @@ def run_signal_study(sc, base, store=None, *, scheduler=None, workers=None, clie
     :class:`rebdyn.study.StudyInterrupted` once the cluster is closed.
     """
     from ..atomic import check_destination
-    from .runner import StudyInterrupted, _close, connect, local_cluster
 
     t0 = time.perf_counter()
     plan = sc if isinstance(sc, SignalPlan) else plan_signals(sc, base)
     name = plan.case.case.get("name", "signals")
     path = Path(store) if store is not None else Path(f"{name}-signals")
     check_destination(path, "store", folder=True)
+    lock = _lock(path)
+    try:
+        return _run(plan, path, scheduler, workers, client, security, retry_failed, progress,
+                    stop_after, t0)
+    finally:
+        lock.unlink(missing_ok=True)
+
+
+def _run(plan, path, scheduler, workers, client, security, retry_failed, progress,
+         stop_after, t0) -> SignalStudyResult:
+    from .runner import StudyInterrupted, _close, connect, local_cluster
+
     db = SignalStore(path, plan)
     done = db.finished(retry_failed)
     todo = [u for u in plan.units if u.index not in done]
