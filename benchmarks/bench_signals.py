@@ -117,8 +117,9 @@ def run() -> list[dict]:
             load = os.getloadavg()[0]
             res = run_signal_study(plan, None, folder / "set", client=client)
         finally:
-            client.close()
-            cluster.close()
+            from rebdyn.study.runner import _close
+
+            _close([client, cluster])  # the workers first: no heartbeat meets a closed scheduler
         n = res.computed
         rate = n / res.wall_seconds
         per = res.size_bytes / max(n, 1)

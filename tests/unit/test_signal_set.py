@@ -62,8 +62,12 @@ def test_labels_match_the_units(tiny):
                                rtol=1e-12)
     assert ds.attrs["contact_angle"] == plan.geometry.contact_angle
     np.testing.assert_allclose(np.diff(ds.time.values), 1 / 12000.0, rtol=1e-9)
-    # the step rule of docs/defects.md: <= t_entry / 16 for the spalls, the floor otherwise
-    assert list(ds.steps_per_revolution.values[[0, 4]]) == [3140, 1024]
+    # the step rule of docs/defects.md, <= t_entry / 16 = 10.6 us for the 0.6 mm spall
+    # (3140 steps a revolution), and one step for every record, 1 / (k fs), so that no
+    # label shows in the numerics (the healthy records' floor is 1024)
+    assert ds.attrs["resampling"] == "resample_poly 1/8" and plan.resampling == 8
+    assert ds.attrs["dt"] == 1 / 96000 <= 170e-6 / 16
+    assert set(ds.steps_per_revolution.values) == {3205}
 
 
 def test_records_are_the_bits_of_single_runs(tiny, tmp_path):
@@ -129,6 +133,7 @@ def test_two_dask_workers_give_the_same_bits(tiny, tmp_path):
     ("study.grid={seed=[1.5]}", "study.grid.seed[0] = 1.5 is invalid"),
     ("study.grid={speed=['0 rpm']}", "study.grid.speed[0] = '0 rpm' is invalid"),
     ("study.frid={seed=[1]}", "study.frid is unknown"),
+    ("study.dtype='int8'", "study.dtype = 'int8' is invalid"),
 ])
 def test_bad_grids_are_one_line(grid, fragment, tmp_path):
     res = rebdyn_here("study", "6205-signal-set", "--set", grid, "--out", str(tmp_path / "s"))
@@ -178,3 +183,14 @@ def test_a_store_in_use_is_refused_and_a_stale_lock_taken_over(tiny, tmp_path):
     (full / ".lock").write_text("999999999")  # no such process: a kill left it
     res = run_signal_study(_plan(), None, full, workers=0)
     assert (res.skipped, res.computed) == (6, 0) and not (full / ".lock").exists()
+
+
+def test_float32_records_are_the_float64_ones_rounded(tiny, tmp_path):
+    _, full, _ = tiny
+    grid = ("study.grid={kind=['outer','none'], width=['0.6 mm'], seed=[2], "
+            "speed=['1797 rpm'], load=['1 kN']}")
+    sc, base = read_supports_case("6205-signal-set", [*SHORT, grid, "study.dtype='float32'"])
+    run_signal_study(plan_signals(sc, base), base, tmp_path / "f32", workers=0)
+    a32 = xr.open_zarr(tmp_path / "f32" / "signals.zarr").a_housing.values
+    a64 = xr.open_zarr(full / "signals.zarr").a_housing.values[[1, 5]]  # outer, none seed 2
+    assert a32.dtype == np.float32 and np.array_equal(a32, a64.astype(np.float32))

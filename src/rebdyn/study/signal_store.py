@@ -148,7 +148,7 @@ class SignalStore:
         alpha = float(getattr(p.geometry, "contact_angle", 0.0) or 0.0)
         ds = xr.Dataset(
             {"a_housing": (("record", "time", "hdof"),
-                           da.full((N, n, 2), np.nan, chunks=(1, n, 2), dtype="f8"),
+                           da.full((N, n, 2), np.nan, chunks=(1, n, 2), dtype=p.dtype),
                            {"units": "m/s^2", "long_name": "housing acceleration",
                             "sampling_rate": p.fs}),
              "snr_db": (("record", "hdof"), da.full((N, 2), np.nan, chunks=(1, 2), dtype="f8"),
@@ -159,6 +159,8 @@ class SignalStore:
             attrs={"model": "signal set", "study_hash": p.hash, "support": p.support_name,
                    "bearing": str(getattr(p.geometry, "designation", "") or ""),
                    "contact_angle": alpha, "sampling_rate": p.fs,
+                   "resampling": f"resample_poly 1/{p.resampling}",
+                   "dt": 1.0 / (p.resampling * p.fs),
                    "case_toml": tomli_w.dumps(p.case.model_dump(mode="json",
                                                                 exclude_none=True))})
         tmp = self.path / f".{ZARR}.{uuid.uuid4().hex[:8]}.partial"
@@ -192,7 +194,7 @@ class SignalStore:
         g, i = self._group, int(result["index"])
         ok = result["status"] == "ok"
         if ok:
-            g["a_housing"][i] = result["a"]
+            g["a_housing"][i] = np.asarray(result["a"], dtype=self.plan.dtype)
             g["snr_db"][i] = result["snr"]
         g["status"][i] = 1 if ok else -1
         line = json.dumps({"index": i, "id": result["id"], "status": result["status"],

@@ -9,8 +9,10 @@ the unit's ``kind`` (``outer``, ``inner``, ``element``; ``none``: no defect) and
 ``load`` (``loads.fy``) and ``seed`` (the defect's slip seed and the
 accelerometer's noise seed), integrated by RK4 with the step rule of
 docs/defects.md (a step of at most ``t_entry / 16``,
-:func:`rebdyn.bearings.defects.entry_time`, and never longer than the case's
-``integrator.steps_per_revolution`` gives), recorded from ``run.transient`` to
+:func:`rebdyn.bearings.defects.entry_time`, over every spall of the set, and never
+longer than the case's ``integrator.steps_per_revolution`` gives at any speed),
+the same step ``1 / (k fs)`` for every record (``k >= 2``: the same anti-alias
+filter and step error whatever the labels), recorded from ``run.transient`` to
 ``run.duration`` at ``measurement.sampling_rate``
 (:mod:`rebdyn.measurement`). :func:`unit_case` is that case: ``rebdyn run`` of it
 gives the same bits as the study's record.
@@ -35,7 +37,7 @@ __all__ = ["LABELS", "SignalUnit", "SignalPlan", "plan_signals", "unit_case", "u
 
 #: the label fields of ``[study.grid]``
 LABELS = ("kind", "width", "speed", "load", "seed")
-_STUDY_KEYS = ("grid", "support", "batch", "retries")
+_STUDY_KEYS = ("grid", "support", "batch", "retries", "dtype")
 _KINDS = {"outer": "outer", "outer-race": "outer", "inner": "inner", "inner-race": "inner",
           "element": "element", "rolling-element": "element", "ball": "element",
           "roller": "element", "none": "none", "healthy": "none"}
@@ -73,6 +75,8 @@ class SignalPlan:
     retries: int
     frequencies: dict[str, np.ndarray]
     geometry: Any = field(repr=False, default=None)
+    resampling: int = 1  # every record's step is 1 / (resampling x fs)
+    dtype: str = "float64"  # of the stored records
 
     @property
     def support_name(self) -> str:
@@ -193,6 +197,10 @@ def plan_signals(sc, base: Path | None = None) -> SignalPlan:
     retries = st.get("retries", 1)
     if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
         raise InputError(f"study.retries = {retries!r} is invalid: a whole number 0..10")
+    dtype = st.get("dtype", "float64")
+    if dtype not in ("float64", "float32"):
+        raise InputError(f"study.dtype = {dtype!r} is invalid: the records are stored as "
+                         "float64 (the run's bits) or float32 (half the size)")
     support = _pick_support(sc, st.get("support"))
     t = sc.supports[support]
     if sc.measurement is None:
@@ -244,32 +252,44 @@ def plan_signals(sc, base: Path | None = None) -> SignalPlan:
     geometry = getattr(_bearing(support, healthy.supports[support], base, 0.0), "bearing", None)
     spr0 = int(sc.integrator.steps_per_revolution)
     entry: dict[tuple, Any] = {}
-    units = []
-    for i, (kind, width, speed, load, seed) in enumerate(combos):
-        spr = spr0
+    dt_rule = math.inf  # the step rule over the whole set: t_entry / 16, the case's floor
+    for kind, width, speed, _, _ in combos:
+        dt_rule = min(dt_rule, 2.0 * math.pi / speed[1] / spr0)
         if kind[1] != "none":
             key = (kind[1], width[1])
             if key not in entry:
                 table = _unit_support(sc, support, kind[0], width[0], 0)
                 entry[key] = _bearing(support, table, base, 0.0)
             te = entry_time(entry[key], speed[1])
-            if math.isfinite(te) and te > 0:  # sharp edges (te = 0): the case's steps
-                spr = max(spr0, math.ceil(16.0 * 2.0 * math.pi / speed[1] / te - 1e-9))
+            if math.isfinite(te) and te > 0:  # sharp edges (te = 0): the case's floor
+                dt_rule = min(dt_rule, te / 16.0)
+    # one step for every record, 1 / (k fs): the same anti-alias filter (resample_poly
+    # 1/k) and step error whatever the labels, so that no label shows in the numerics
+    k = max(2, math.ceil(1.0 / (dt_rule * fs) - 1e-9))
+    units = []
+    for i, (kind, width, speed, load, seed) in enumerate(combos):
+        # the largest whole number of steps a revolution whose step is not below 1/(k fs):
+        # rebdyn.measurement.integration_step then shortens it to exactly 1/(k fs)
+        spr = math.floor(2.0 * math.pi * k * fs / speed[1] * (1 + 1e-12))
+        if spr < 8:
+            raise InputError(f"study.grid.speed = {speed[0]!r} is too high for "
+                             f"measurement.sampling_rate = {fs:g} Hz: under 8 steps a revolution")
         units.append(SignalUnit(i, f"r{i:06d}", kind[1], width[1], speed[1], load[1], seed[1],
                                 {"kind": kind[0], "width": width[0], "speed": speed[0],
                                  "load": load[0], "seed": seed[0]}, spr))
-    freqs: dict[str, list] = {k: [] for k in ("ftf", "bpfo", "bpfi", "bsf", "bsf2")}
+    names = ("ftf", "bpfo", "bpfi", "bsf", "bsf2")
+    freqs: dict[str, list] = {name: [] for name in names}
     for u in units:
         if geometry is not None and hasattr(geometry, "elements"):
             f = characteristic_frequencies(geometry, u.speed)
-            for k in freqs:
-                freqs[k].append(getattr(f, k))
+            for name in names:
+                freqs[name].append(getattr(f, name))
         else:
-            for k in freqs:
-                freqs[k].append(math.nan)
+            for name in names:
+                freqs[name].append(math.nan)
     del system
     return SignalPlan(sc, base, support, units, fs, samples, start, study_hash(sc), batch,
-                      retries, {k: np.array(v) for k, v in freqs.items()}, geometry)
+                      retries, {n: np.array(v) for n, v in freqs.items()}, geometry, k, dtype)
 
 
 def _unit_support(sc, support: int, kind, width, seed):
@@ -336,6 +356,11 @@ def simulate_unit(data: dict, base: str, support: int, samples: int, unit: dict)
     sc = SupportsCase.model_validate(_unit_mapping(data, support, unit))
     system, opts = plan_supports(sc, Path(base) if base else None)
     ds = simulate_supported(system, opts.pop("duration"), **opts)
+    k = int(unit.get("resampling", 0))
+    if k and ds["a_housing"].attrs["resampling"] != f"resample_poly 1/{k}":
+        raise ComputationError(f"unit {unit['id']}: resampled by "
+                               f"{ds['a_housing'].attrs['resampling']}, not 1/{k} as every "
+                               "record of the set")
     a = ds["a_housing"].values[:, support, :]
     if a.shape[0] < samples:
         raise ComputationError(f"unit {unit['id']}: the run gave {a.shape[0]} samples, "
@@ -373,7 +398,7 @@ def task_specs(plan: SignalPlan, todo: list[SignalUnit]) -> list[dict]:
     """The Dask tasks of the units ``todo``, ``plan.batch`` units each."""
     data = plan.case_data()
     base = str(plan.base) if plan.base else ""
-    units = [_unit_dict(u) for u in todo]
+    units = [dict(_unit_dict(u), resampling=plan.resampling) for u in todo]
     return [{"hash": plan.hash, "case": data, "base": base, "support": plan.support,
              "samples": plan.samples, "units": units[i:i + plan.batch]}
             for i in range(0, len(units), plan.batch)]
