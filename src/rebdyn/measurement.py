@@ -29,8 +29,8 @@ from numba import njit
 from . import supports_rhs as sr
 from .errors import InputError
 
-__all__ = ["integration_step", "housing_acceleration", "resample", "add_noise", "snr_of",
-           "measured_acceleration"]
+__all__ = ["integration_step", "housing_acceleration", "housing_acceleration_saved",
+           "resample", "add_noise", "snr_of", "measured_acceleration"]
 
 
 def integration_step(dt_nominal: float, decimate: int, fs: float) -> tuple[float, int]:
@@ -57,6 +57,32 @@ def housing_acceleration(ts, xs, par, out):
             if h >= 0:
                 out[k, s, 0] = dx[n + h]
                 out[k, s, 1] = dx[n + h + 1]
+
+
+@njit(cache=True)
+def housing_acceleration_saved(xs, fb, par, out):
+    """As :func:`housing_acceleration`, from the bearing forces ``fb[k]`` (S, 5) that
+    the RK4 loop saved with each state (its first stage at the saved state: the
+    forces of :func:`rebdyn.supports_rhs.rhs` there), without evaluating the bearings
+    again: the housing rows of Eq. S6, ``(f0 - Kh x - C v + Fb) / m``, in the order
+    ``rhs`` sums them (the same bits, tested)."""
+    n = par[1][sr.SI_N]
+    minv, C, Kh, f0, hoff = par[3], par[4], par[5], par[6], par[11]
+    for k in range(xs.shape[0]):
+        x = xs[k]
+        for s in range(hoff.shape[0]):
+            h = hoff[s]
+            if h < 0:
+                continue
+            for c in range(2):
+                i = h + c
+                a = f0[i]
+                for j in range(n):
+                    a -= Kh[i, j] * x[j] + C[i, j] * x[n + j]
+                for q in range(hoff.shape[0]):  # rhs adds each housing's bearing force
+                    if hoff[q] == h:
+                        a += fb[k, q, c]
+                out[k, s, c] = a * minv[i]
 
 
 def resample(a: np.ndarray, k: int) -> np.ndarray:
@@ -98,14 +124,19 @@ def snr_of(clean: np.ndarray, noisy: np.ndarray) -> np.ndarray:
 
 
 def measured_acceleration(ts, xs, par, k: int, snr_db: float | None, seed: int,
-                          sigma: float | None = None, fs: float | None = None):
+                          sigma: float | None = None, fs: float | None = None, fb=None):
     """``(t, a, snr)``: the housing accelerations (rows, S, 2) at the saved states,
     resampled by ``1/k`` and with noise, ``t`` the resampled times (the first saved
     time on, spaced ``1 / fs`` exactly when ``fs`` is given), and the SNR per channel
-    (S, 2) in dB."""
+    (S, 2) in dB. ``fb``: the bearing forces saved with the states by the RK4 loop
+    (:func:`housing_acceleration_saved`, a third of the cost of a 48 kHz record less)."""
     S = int(par[1][sr.SI_S])
     raw = np.zeros((xs.shape[0], S, 2))
-    housing_acceleration(np.ascontiguousarray(ts), np.ascontiguousarray(xs), par, raw)
+    if fb is not None:
+        housing_acceleration_saved(np.ascontiguousarray(xs), np.ascontiguousarray(fb), par,
+                                   raw)
+    else:
+        housing_acceleration(np.ascontiguousarray(ts), np.ascontiguousarray(xs), par, raw)
     clean = resample(raw, k)
     a = add_noise(clean, snr_db, seed, sigma)
     if fs is not None:

@@ -164,8 +164,10 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
         if isinstance(alpha, float):  # the angle of its cage ratio, for the diagnostics
             ds.attrs[f"contact_angle_{s.name}"] = alpha
     if sampling_rate is not None:
+        # RK4 saves the bearing forces of its first stage, at the saved state itself
         ta, acc, snr_db = measured_acceleration(out_t, out_x, par, k_meas, snr, noise_seed,
-                                                noise, float(sampling_rate))
+                                                noise, float(sampling_rate),
+                                                out_F if method == "rk4" else None)
         ds["a_housing"] = xr.DataArray(
             acc, dims=("time_acc", "support", "hdof"),
             coords={"time_acc": ("time_acc", ta, {"units": "s"})},

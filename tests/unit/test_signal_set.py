@@ -194,3 +194,30 @@ def test_float32_records_are_the_float64_ones_rounded(tiny, tmp_path):
     a32 = xr.open_zarr(tmp_path / "f32" / "signals.zarr").a_housing.values
     a64 = xr.open_zarr(full / "signals.zarr").a_housing.values[[1, 5]]  # outer, none seed 2
     assert a32.dtype == np.float32 and np.array_equal(a32, a64.astype(np.float32))
+
+
+def test_housing_acceleration_from_the_saved_forces_is_the_rhs_bits(monkeypatch):
+    """The RK4 record's housing acceleration, from the bearing forces the loop saved at
+    each state, equals the right-hand side evaluated again at those states, bit for bit."""
+    from rebdyn import measurement as me
+
+    seen = {}
+    orig = me.measured_acceleration
+
+    def spy(ts, xs, par, *rest):
+        seen.update(ts=ts, xs=xs, par=par, fb=rest[-1])
+        return orig(ts, xs, par, *rest)
+
+    monkeypatch.setattr(me, "measured_acceleration", spy)
+    sc, base = read_supports_case("6205-outer-race", ["run.duration='0.02 s'",
+                                                       "run.transient='0.005 s'"])
+    system, opts = plan_supports(sc, base)
+    simulate_supported(system, opts.pop("duration"), **opts)
+    assert seen["fb"] is not None
+    rows = seen["xs"].shape[0]
+    fast, slow = np.zeros((rows, 1, 2)), np.zeros((rows, 1, 2))
+    me.housing_acceleration_saved(seen["xs"], np.ascontiguousarray(seen["fb"]), seen["par"],
+                                  fast)
+    me.housing_acceleration(np.ascontiguousarray(seen["ts"]), seen["xs"], seen["par"], slow)
+    assert np.abs(slow).max() > 1.0  # the housing rings: not a comparison of zeros
+    assert np.array_equal(fast, slow)
