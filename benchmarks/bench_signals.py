@@ -51,7 +51,7 @@ def _profile(folder: Path) -> dict:
     plan = _plan(1, ("outer",))
     data = _unit_mapping(plan.case_data(), 0, _unit_dict(plan.units[0]))
     spent = {"acceleration": 0.0, "resample": 0.0}
-    originals = {"acceleration": me.housing_acceleration, "resample": me.resample}
+    originals = {"acceleration": me.housing_acceleration_saved, "resample": me.resample}
 
     def timed(key):
         def call(*args):
@@ -62,7 +62,7 @@ def _profile(folder: Path) -> dict:
                 spent[key] += time.perf_counter() - t
         return call
 
-    me.housing_acceleration, me.resample = timed("acceleration"), timed("resample")
+    me.housing_acceleration_saved, me.resample = timed("acceleration"), timed("resample")
     try:
         for _ in range(2):
             spent.update(acceleration=0.0, resample=0.0)
@@ -73,7 +73,8 @@ def _profile(folder: Path) -> dict:
             ds = simulate_supported(system, opts.pop("duration"), **opts)
             t2 = time.perf_counter()
     finally:
-        me.housing_acceleration, me.resample = originals["acceleration"], originals["resample"]
+        me.housing_acceleration_saved = originals["acceleration"]
+        me.resample = originals["resample"]
     out = {"system": t1 - t0, "run": t2 - t1, "loop": float(ds.attrs["integration_seconds"]),
            "steps": int(ds.attrs["steps"]), **spent}
     db = SignalStore(folder / "profile", plan)
@@ -100,7 +101,7 @@ def run() -> list[dict]:
         case = "one outer-race record, 1 s at 48 kHz, in this process"
         for key, label in (("system", "build the system (static equilibrium)"),
                            ("loop", f"compiled RK4 loop ({prof['steps']} steps)"),
-                           ("acceleration", "housing acceleration (rhs at saved states)"),
+                           ("acceleration", "housing acceleration (from the saved forces)"),
                            ("resample", "resample_poly to 48 kHz"),
                            ("store", "write the record (Zarr chunk + record line)")):
             rows.append({"benchmark": "signals", "case": f"{case}: {label}",
