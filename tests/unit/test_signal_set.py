@@ -221,3 +221,36 @@ def test_housing_acceleration_from_the_saved_forces_is_the_rhs_bits(monkeypatch)
     me.housing_acceleration(np.ascontiguousarray(seen["ts"]), seen["xs"], seen["par"], slow)
     assert np.abs(slow).max() > 1.0  # the housing rings: not a comparison of zeros
     assert np.array_equal(fast, slow)
+
+
+def test_kill_9_of_rebdyn_study_then_a_rerun_computes_only_the_rest(tiny, tmp_path):
+    """A real kill (SIGKILL, no clean-up) of `rebdyn study` once a record is written."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    _, full, _ = tiny
+    path = tmp_path / "set"
+    args = [a for s in [*SHORT, GRID] for a in ("--set", s)]
+    proc = subprocess.Popen([sys.executable, "-m", "rebdyn", "study", "6205-signal-set", *args,
+                             "--workers", "0", "--out", str(path), "--quiet"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    record = path / "record.jsonl"
+    try:
+        t0 = time.monotonic()
+        while not (record.exists() and record.read_text()) and time.monotonic() - t0 < 240:
+            if proc.poll() is not None:
+                break
+            time.sleep(0.02)
+    finally:
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+    kept = len([x for x in record.read_text().splitlines() if x.endswith("}")])
+    assert 1 <= kept
+    again = run_signal_study(_plan(), None, path, workers=0)
+    assert again.skipped == kept and again.skipped + again.computed == 6
+    a = xr.open_zarr(path / "signals.zarr").a_housing.values
+    assert np.array_equal(a, xr.open_zarr(full / "signals.zarr").a_housing.values)
