@@ -12,6 +12,8 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rebdyn.cases.supports import read_supports_case
 from rebdyn.diagnostics import characteristic_frequencies
@@ -254,3 +256,52 @@ def test_kill_9_of_rebdyn_study_then_a_rerun_computes_only_the_rest(tiny, tmp_pa
     assert again.skipped == kept and again.skipped + again.computed == 6
     a = xr.open_zarr(path / "signals.zarr").a_housing.values
     assert np.array_equal(a, xr.open_zarr(full / "signals.zarr").a_housing.values)
+
+
+@settings(max_examples=8, deadline=None)
+@given(kinds=st.lists(st.sampled_from(["outer", "inner", "ball", "none"]), min_size=1,
+                      max_size=4, unique=True),
+       widths=st.lists(st.sampled_from([0.3, 0.45, 0.6, 0.9]), min_size=1, max_size=3,
+                       unique=True),
+       rpms=st.lists(st.integers(600, 3600), min_size=1, max_size=3, unique=True),
+       seeds=st.lists(st.integers(0, 99), min_size=1, max_size=3, unique=True),
+       fs=st.sampled_from([12e3, 25.6e3, 48e3]))
+def test_plan_labels_and_one_step_for_every_record(kinds, widths, rpms, seeds, fs):
+    """The units are the grid's combinations, the healthy ones once per speed x load x
+    seed; every record's step is the same 1 / (k fs), within t_entry / 16 of every spall
+    of the set, and integration_step (the run's own rule) gives exactly that k."""
+    from rebdyn.bearings.defects import entry_time
+    from rebdyn.cases.supports import _bearing
+    from rebdyn.measurement import integration_step
+    from rebdyn.study.signals import _unit_support
+
+    grid = (f"study.grid={{kind={kinds!r}, width={[f'{w} mm' for w in widths]!r}, "
+            f"speed={[f'{r} rpm' for r in rpms]!r}, load=['1 kN'], seed={seeds!r}}}")
+    sc, base = read_supports_case("6205-signal-set", [grid, f"measurement.sampling_rate={fs}"])
+    plan = plan_signals(sc, base)
+    faulty = [k for k in kinds if k != "none"]
+    n_expected = (len(faulty) * len(widths) + ("none" in kinds)) * len(rpms) * len(seeds)
+    assert len(plan.units) == n_expected
+    tags = {(u.kind, u.width, round(u.speed * 30 / math.pi), u.seed) for u in plan.units}
+    assert len(tags) == n_expected  # no record twice
+    dt = 1.0 / (plan.resampling * fs)
+    assert plan.resampling >= 2
+    for u in plan.units:
+        dt_nominal = 2 * math.pi / u.speed / u.steps_per_revolution
+        assert integration_step(dt_nominal, 1, fs) == pytest.approx((dt, plan.resampling),
+                                                                    rel=1e-12)
+        assert dt <= dt_nominal * (1 + 1e-12)
+        if u.kind != "none":
+            model = _bearing(0, _unit_support(sc, 0, u.kind, f"{u.width * 1e3} mm", 0), None,
+                             0.0)
+            assert dt <= entry_time(model, u.speed) / 16 * (1 + 1e-12)
+    # the smallest k that does it: one fewer would break the rule somewhere, or be < 2
+    k1 = plan.resampling - 1
+    if k1 >= 2:
+        worst = min(2 * math.pi / u.speed / 1024 for u in plan.units)
+        for u in plan.units:
+            if u.kind != "none":
+                model = _bearing(0, _unit_support(sc, 0, u.kind, f"{u.width * 1e3} mm", 0),
+                                 None, 0.0)
+                worst = min(worst, entry_time(model, u.speed) / 16)
+        assert 1.0 / (k1 * fs) > worst
