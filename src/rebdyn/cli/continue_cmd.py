@@ -20,8 +20,8 @@ def continue_cmd(
     out: str = typer.Option(None, help="Write the branch Dataset (NetCDF, FILE.nc)."),
     switch: bool = typer.Option(True, help="Follow the period-2 branch of each period "
                                 "doubling."),
-    ds_max: float = typer.Option(0.05, help="Largest step, a fraction of the range."),
-    max_points: int = typer.Option(400, help="Most orbits per branch."),
+    ds_max: float = typer.Option(0.25, help="Largest step, a fraction of the range."),
+    max_points: int = typer.Option(1000, help="Most orbits per branch."),
     json_out: bool = typer.Option(False, "--json", help="Print points and bifurcations (SI)."),
 ) -> None:
     """Follow a case's periodic orbits over a parameter: stability and bifurcations.
@@ -58,7 +58,8 @@ def continue_cmd(
     import sys
 
     for k, br in enumerate(branches):
-        if br.status != "range":
+        if br.status not in ("range", "joined"):  # joined: a period-2k branch ended on a
+            # period-k orbit (the other end of a period-doubling bubble)
             why = "--max-points reached" if br.status == "points" else "step size too small"
             last = br.points[-1].lam
             print(f"rebdyn: warning: branch {k} stopped at {last:.6g} {unit} before the end of "
