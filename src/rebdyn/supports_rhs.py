@@ -358,7 +358,7 @@ def supported_kernels(force: int, supports: int, ndof: int):
     if force != FM_RESTORING:
         raise KeyError(f"the supported rotor runs the restoring force model (id "
                        f"{FM_RESTORING}), not id {force}")
-    return Kernels(make_work, rhs, begin_step, end_step, check, record, progress)
+    return Kernels(make_work, rhs, begin_step, end_step, check, record, progress, 2 * ndof)
 
 
 def model_id(par) -> int:
