@@ -18,16 +18,37 @@ import numpy as np
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from rebdyn.integrate.adaptive import DOPRI5_LOOPS
-from rebdyn.integrate.dop853 import DOP853_LOOPS
+from rebdyn import equations as eq
+from rebdyn.integrate._common import specialised
+from rebdyn.integrate.adaptive import dopri5_entry
+from rebdyn.integrate.dop853 import dop853_entry
+from rebdyn.integrate.model import encode
 
-__all__ = ["available", "MAX_STEPS"]
+__all__ = ["available", "MAX_STEPS", "rebdyn_loop"]
 
 MAX_STEPS = 10**8
+ENTRIES = {"dopri5": dopri5_entry, "dop853": dop853_entry}
 
 
-def _rebdyn(loops, method, cb, x0, ts, atol_of):
-    loop = loops[cb.fm, cb.n]
+def rebdyn_loop(method, cb, x0, ts):
+    """rebdyn's compiled loop ``method`` for the callbacks' model (kind 1, force ``cb.fm``,
+    ``cb.n`` coordinates) as ``f(x0, t_end, t_save, rtol, atol, max_steps, par, out)``:
+    the machine code of its model id, called directly (``rebdyn.integrate._common.specialised``)."""
+    mid = encode(eq.KIND_SINGLE, cb.fm, 1, cb.n)
+    n2 = 2 * cb.n
+    out = (np.zeros((ts.size, n2)), np.zeros((ts.size, cb.n)), np.zeros((ts.size, cb.n)),
+           np.zeros(n2))
+    fn, _ = specialised(ENTRIES[method], (mid, x0, float(ts[-1]), ts, 1e-6, np.ones(n2), 1,
+                                          cb.par, out))
+
+    def loop(x0, t_end, t_save, rtol, atol, max_steps, par, out):
+        return fn(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out)
+
+    return loop
+
+
+def _rebdyn(method, cb, x0, ts, atol_of):
+    loop = rebdyn_loop(method, cb, x0, ts)
     n2 = 2 * cb.n
 
     def run(rtol, counting=False):
@@ -120,8 +141,8 @@ def _cyrk(method, cb, x0, ts, atol_of):
 def available(cb, x0, ts, atol_of):
     """``({name: run}, [skip lines])`` for every solver that can run here."""
     solvers = {
-        "rebdyn DOPRI5": _rebdyn(DOPRI5_LOOPS, "dopri5", cb, x0, ts, atol_of),
-        "rebdyn DOP853": _rebdyn(DOP853_LOOPS, "dop853", cb, x0, ts, atol_of),
+        "rebdyn DOPRI5": _rebdyn("dopri5", cb, x0, ts, atol_of),
+        "rebdyn DOP853": _rebdyn("dop853", cb, x0, ts, atol_of),
         "SciPy RK45": _scipy("RK45", cb, x0, ts, atol_of),
         "SciPy DOP853": _scipy("DOP853", cb, x0, ts, atol_of),
     }

@@ -20,10 +20,8 @@ import warnings
 import numpy as np
 from numba.core.errors import NumbaPerformanceWarning
 
-from rebdyn.integrate.adaptive import DOPRI5_LOOPS
-from rebdyn.integrate.dop853 import DOP853_LOOPS
-
 from ._peer_rhs import rhs_loop
+from ._peer_solvers import rebdyn_loop
 from .bench_peers import setup
 
 RTOL = {"dopri5": 1e-8, "dop853": 1e-9}
@@ -44,10 +42,10 @@ def run() -> list[dict]:
     s, cb, x0, ts, atol_of = setup()
     rows = []
     loop_rhs = rhs_loop(cb.fm, cb.n)
-    for method, own in (("dopri5", DOPRI5_LOOPS), ("dop853", DOP853_LOOPS)):
+    for method in ("dopri5", "dop853"):
         rtol = RTOL[method]
         args = (x0, float(ts[-1]), ts, rtol, atol_of(rtol), 10**8, cb.par)
-        entries = {"rebdyn loop": own[cb.fm, cb.n]}
+        entries = {"rebdyn loop": rebdyn_loop(method, cb, x0, ts)}
         entries.update({v: f for (m, v), f in {**VARIANTS, **LITERAL}.items() if m == method})
         want = _outs(ts, cb.n)
         status, *_ = entries["rebdyn loop"](*args, want)
