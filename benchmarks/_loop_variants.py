@@ -35,10 +35,61 @@ from rebdyn.integrate.adaptive import _A as A5
 from rebdyn.integrate.adaptive import _C as C5
 from rebdyn.integrate.adaptive import _D as D5
 from rebdyn.integrate.adaptive import _E as E5W
-from rebdyn.integrate.adaptive import _initial_step, _save
-from rebdyn.integrate.dop853 import _EXPO, _FACC1, _FACC2, _SAFE, _initial_step8
+from rebdyn.integrate.dop853 import _EXPO, _FACC1, _FACC2, _SAFE
 
 __all__ = ["VARIANTS"]
+
+
+# The pre-core helpers of the loops (rebdyn.integrate._dense holds the core's, over
+# the model interface): the save and HINIT of the copies, the same arithmetic.
+@njit(cache=True, inline="always")
+def _save(fm, n, k, ts, y, out_x, out_F, out_Fe, dx, sf, si, ipar, fpar, tab, hist, u5, fb, fe,
+          du, K2, q):
+    eq.rhs_model(fm, n, ts, y, dx, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du, K2, q)
+    for i in range(2 * n):
+        out_x[k, i] = y[i]
+    for i in range(n):
+        out_F[k, i] = fb[i]
+        out_Fe[k, i] = fe[i]
+
+
+@njit(cache=True, inline="always")
+def _hinit(expo, t_end, y, f0, rtol, atol, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du, K2,
+           q):
+    """HINIT (Hairer, Norsett & Wanner, II.4) with ``expo = 1 / order``, RMS norms."""
+    n2 = y.shape[0]
+    dnf = 0.0
+    dny = 0.0
+    for i in range(n2):
+        sk = atol[i] + rtol * abs(y[i])
+        dnf += (f0[i] / sk) ** 2
+        dny += (y[i] / sk) ** 2
+    h = 0.01 * math.sqrt(dny / dnf) if dnf > 1e-10 and dny > 1e-10 else 1e-6
+    h = min(h, t_end)
+    y1 = y + h * f0
+    f1 = np.empty(n2)
+    eq.rhs(h, y1, f1, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du, K2, q)
+    der2 = 0.0
+    for i in range(n2):
+        sk = atol[i] + rtol * abs(y[i])
+        der2 += ((f1[i] - f0[i]) / sk) ** 2
+    der12 = max(math.sqrt(der2 / n2) / h, math.sqrt(dnf / n2))
+    h1 = (0.01 / der12) ** expo if der12 > 1e-15 else max(1e-6, h * 1e-3)
+    return min(100.0 * h, h1, t_end)
+
+
+@njit(cache=True)
+def _initial_step(t_end, y, f0, rtol, atol, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du, K2,
+                  q):
+    return _hinit(0.2, t_end, y, f0, rtol, atol, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du,
+                  K2, q)
+
+
+@njit(cache=True)
+def _initial_step8(t_end, y, f0, rtol, atol, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du,
+                   K2, q):
+    return _hinit(_EXPO, t_end, y, f0, rtol, atol, sf, si, ipar, fpar, tab, hist, u5, fb, fe,
+                  du, K2, q)
 
 
 def _nz(rows):
