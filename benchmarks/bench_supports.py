@@ -10,7 +10,7 @@ Rows (never asserted in tests):
   10 coordinates) at a constant 6000 rpm;
 - for each supported case, the time of the bearing kernels alone (four calls
   per support per step, as RK4 makes, at the saved states of the run) and its
-  share of the step.
+  share of the step; for the paper bearing, the step's ratio to kind 1's.
 """
 
 from __future__ import annotations
@@ -121,8 +121,10 @@ def run() -> list[dict]:
     one, sups = _paper_systems()
     rows = [_single_row(one)]
     for d, s in sups.items():
-        rows += _supported_rows(f"paper bearing as one support, {d}", s, (SPEED, SPEED, 0.0), 256,
-                                "classical")
+        got = _supported_rows(f"paper bearing as one support, {d}", s, (SPEED, SPEED, 0.0), 256,
+                              "classical")
+        got[0]["vs_kind_1"] = f"{got[0]['value'] / rows[0]['value']:.2f}x"
+        rows += got
     two = build_supported_rotor(*read_supports_case("two-bearing-rotor"))
     w = 6000 * math.pi / 30
     rows += _supported_rows("two-bearing-rotor, two supports in housings, 6000 rpm", two,

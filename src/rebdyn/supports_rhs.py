@@ -40,7 +40,7 @@ from numba import njit
 
 from . import equations as eqn
 from .assembly import Layout, cycle_averaged_stiffness, static_equilibrium
-from .bearings.kernels import bearing_eval
+from .bearings.kernels import IP_FLAT, KIND_ROLLER, bearing_eval, roller_planar
 from .bearings.linear import KIND_LINEAR
 from .errors import InputError
 from .rotor import UNBALANCE_MODELS
@@ -48,7 +48,8 @@ from .supports import SupportedRotor
 from .supports_pack import pack_supports
 
 __all__ = ["pack_dynamics", "make_work", "rhs", "begin_step", "end_step", "check", "record",
-           "bearing_states", "progress", "initial_state", "SI_N", "SI_S", "SI_P", "SI_UNB",
+           "bearing_states", "progress", "initial_state", "rhs_body", "check_body", "SI_N", "SI_S",
+           "SI_P", "SI_UNB",
            "FORCE_MODELS", "KIND_SUPPORTS", "supported_kernels", "model_id"]
 
 #: Force models a supported rotor runs with (the others keep a per-bearing history).
@@ -132,14 +133,18 @@ def _bounds(system: SupportedRotor, factor: float) -> np.ndarray:
 
 @njit(cache=True)
 def make_work(par):
-    """Scratch of :func:`rhs`: ``(u5, v5, d5, dv5, W, K, q, Fb (S, 5), Fe (5,), acc (n,), r5)``."""
+    """Scratch of :func:`rhs`: ``(u5, v5, d5, dv5, W, K, q, Fb (S, 5), Fe (5,), acc (n,), r5,
+    trig)``; ``trig = [theta, cos, sin of each unbalance plane's angle]`` caches the
+    planes' ``cos``/``sin`` between the stages of a step at the same time (RK4's 2 and 3)."""
     si = par[1]
+    trig = np.zeros(1 + 2 * si[SI_P])
+    trig[0] = np.nan
     return (np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(5), np.zeros((5, 5)),
             np.zeros(si[SI_ZMAX]), np.zeros((si[SI_S], 5)), np.zeros(5), np.zeros(si[SI_N]),
-            np.zeros(5))
+            np.zeros(5), trig)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _bearing_motion(s, x, n, par, u5, v5, d5, dv5):
     """``d = T(z) u - E h`` and its rate at support ``s`` (Eqs. S1-S2)."""
     z = par[8][s]
@@ -161,8 +166,13 @@ def _bearing_motion(s, x, n, par, u5, v5, d5, dv5):
         dv5[1] -= x[n + h + 1]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _support_force(s, phi, par, d5, dv5, W, K, q):
+    """The reaction ``W`` of support ``s`` at ``d5``, ``dv5``: ``K d + C d'`` for a linear
+    support, else the rolling kernel (:func:`~rebdyn.bearings.kernels.bearing_eval`). A
+    flat roller set that does not tilt takes
+    :func:`~rebdyn.bearings.kernels.roller_planar` (the same arithmetic in the same
+    order, so the same bits, without the slice and tilt branches: ~2x faster)."""
     kind = par[7][s]
     fp = par[14][par[15][s]:par[15][s + 1]]
     if kind == KIND_LINEAR:
@@ -173,15 +183,19 @@ def _support_force(s, phi, par, d5, dv5, W, K, q):
             W[i] = a
     else:
         ip = par[12][par[13][s]:par[13][s + 1]]
-        bearing_eval(kind, ip, fp, d5, phi, W, K, q, False)
+        if kind == KIND_ROLLER and ip[IP_FLAT] != 0 and d5[3] == 0.0 and d5[4] == 0.0:
+            roller_planar(ip, fp, d5[0], d5[1], phi, W, q)
+        else:
+            bearing_eval(kind, ip, fp, d5, phi, W, K, q, False)
 
 
-@njit(cache=True)
-def rhs(t, x, dx, par, work):
-    """``dx = X(x, t)`` of Eq. S6; ``work`` keeps ``Fb`` (S, 5) and ``Fe`` (5,)."""
+@njit(cache=True, inline="always")
+def rhs_body(S, n, t, x, dx, par, work):
+    """:func:`rhs` for ``S`` supports and ``n`` coordinates; the kernels of the model
+    interface (:func:`supported_kernels`) pass both as constants, so that the small
+    loops over supports and coordinates have a known length and unroll."""
     sf, si, rmap, minv, C, Kh, f0 = par[0], par[1], par[2], par[3], par[4], par[5], par[6]
-    u5, v5, d5, dv5, W, K, q, Fb, Fe, acc, r5 = work
-    n = si[SI_N]
+    u5, v5, d5, dv5, W, K, q, Fb, Fe, acc, r5, trig = work
     ws, wdot, theta = eqn.speed_state(t, sf)
     for i in range(5):
         j = rmap[i]
@@ -199,7 +213,7 @@ def rhs(t, x, dx, par, work):
             a -= Kh[i, j] * x[j] + C[i, j] * x[n + j]
         acc[i] = a
     theta0 = sf[eqn.SF_THETA0]
-    for s in range(si[SI_S]):
+    for s in range(S):
         _bearing_motion(s, x, n, par, u5, v5, d5, dv5)
         phi = par[10][s] + par[9][s] * (theta - theta0)
         _support_force(s, phi, par, d5, dv5, W, K, q)
@@ -219,12 +233,18 @@ def rhs(t, x, dx, par, work):
     if unb != 0:
         planes = par[16]
         w2 = ws * ws
-        for p in range(si[SI_P]):
+        npl = si[SI_P]
+        if theta != trig[0]:
+            trig[0] = theta
+            for p in range(npl):
+                ang = theta + planes[p, 2]
+                trig[1 + 2 * p] = math.cos(ang)
+                trig[2 + 2 * p] = math.sin(ang)
+        for p in range(npl):
             zp = planes[p, 0]
             amount = planes[p, 1]
-            ang = theta + planes[p, 2]
-            c = math.cos(ang)
-            sn = math.sin(ang)
+            c = trig[1 + 2 * p]
+            sn = trig[2 + 2 * p]
             fx = amount * (w2 * c + wdot * sn)
             fy = amount * (w2 * sn - wdot * c)
             Fe[0] += fx
@@ -249,6 +269,12 @@ def rhs(t, x, dx, par, work):
         dx[n + i] = acc[i] * minv[i]
 
 
+@njit(cache=True)
+def rhs(t, x, dx, par, work):
+    """``dx = X(x, t)`` of Eq. S6; ``work`` keeps ``Fb`` (S, 5) and ``Fe`` (5,)."""
+    rhs_body(par[1][SI_S], par[1][SI_N], t, x, dx, par, work)
+
+
 @njit(cache=True, inline="always")
 def begin_step(t, x, par, work):
     """Start of an accepted step: nothing to hold for ``restoring``."""
@@ -261,33 +287,38 @@ def end_step(x, par, work):
     return None
 
 
+@njit(cache=True, inline="always")
+def check_body(S, n, x, par):
+    """:func:`check` for ``S`` supports and ``n`` coordinates (constants in the loops)."""
+    rmap = par[2]
+    bound = par[17]
+    for i in range(2 * n):
+        if not math.isfinite(x[i]):
+            return 1
+    u0 = x[rmap[0]] if rmap[0] >= 0 else 0.0
+    u1 = x[rmap[1]] if rmap[1] >= 0 else 0.0
+    u2 = x[rmap[2]] if rmap[2] >= 0 else 0.0
+    u3 = x[rmap[3]] if rmap[3] >= 0 else 0.0
+    u4 = x[rmap[4]] if rmap[4] >= 0 else 0.0
+    for s in range(S):
+        z = par[8][s]
+        h = par[11][s]
+        d0 = u0 + z * u4
+        d1 = u1 - z * u3
+        if h >= 0:
+            d0 -= x[h]
+            d1 -= x[h + 1]
+        if (abs(d0) > bound[s, 0] or abs(d1) > bound[s, 1] or abs(u2) > bound[s, 2]
+                or abs(u3) > bound[s, 3] or abs(u4) > bound[s, 4]):
+            return 2
+    return 0
+
+
 @njit(cache=True)
 def check(x, par):
     """0 if finite and every bearing displacement within its bound, 1 if not
     finite, 2 if beyond (the bounds of :func:`_bounds`)."""
-    si = par[1]
-    rmap = par[2]
-    bound = par[17]
-    n = si[SI_N]
-    for i in range(2 * n):
-        if not math.isfinite(x[i]):
-            return 1
-    u = np.zeros(5)
-    for i in range(5):
-        if rmap[i] >= 0:
-            u[i] = x[rmap[i]]
-    for s in range(si[SI_S]):
-        z = par[8][s]
-        h = par[11][s]
-        d0 = u[0] + z * u[4]
-        d1 = u[1] - z * u[3]
-        if h >= 0:
-            d0 -= x[h]
-            d1 -= x[h + 1]
-        if (abs(d0) > bound[s, 0] or abs(d1) > bound[s, 1] or abs(u[2]) > bound[s, 2]
-                or abs(u[3]) > bound[s, 3] or abs(u[4]) > bound[s, 4]):
-            return 2
-    return 0
+    return check_body(par[1][SI_S], par[1][SI_N], x, par)
 
 
 @njit(cache=True)
@@ -346,19 +377,56 @@ KIND_SUPPORTS = 2
 
 
 def supported_kernels(force: int, supports: int, ndof: int):
-    """The kernels of :mod:`rebdyn.integrate.model` for the supported rotor: the
-    functions above (one version for any number of supports and coordinates; the
-    model id still keys the compiled loop by them). ``rhs`` and its helpers are
-    not ``inline="always"``: inlined at Numba's IR level into the core's
-    overloads, their loops raise NumbaIRAssumptionWarning (measured: no
-    difference in the step's time)."""
+    """The kernels of :mod:`rebdyn.integrate.model` for the supported rotor with
+    ``supports`` supports and ``ndof`` coordinates: :func:`rhs_body` and
+    :func:`check_body` with both numbers compile-time constants (closures, as the
+    single-bearing kind's), all ``inline="always"``, so the loop calls no function per
+    stage but the bearing kernels (the non-inlined ``rhs`` wrapper cost ~3x the step:
+    ``docs/core.md``, "Supports")."""
     from .forces.restoring import FM_RESTORING
     from .integrate.model import Kernels
 
     if force != FM_RESTORING:
         raise KeyError(f"the supported rotor runs the restoring force model (id "
                        f"{FM_RESTORING}), not id {force}")
-    return Kernels(make_work, rhs, begin_step, end_step, check, record, progress, 2 * ndof)
+    S = int(supports)
+    n = int(ndof)
+
+    @njit(inline="always")
+    def k_make_work(par):
+        return make_work(par)
+
+    @njit(inline="always")
+    def k_rhs(t, x, dx, par, work):
+        rhs_body(S, n, t, x, dx, par, work)
+
+    @njit(inline="always")
+    def k_begin(t, x, par, work):
+        pass
+
+    @njit(inline="always")
+    def k_end(x, par, work):
+        pass
+
+    @njit(inline="always")
+    def k_check(x, par):
+        return check_body(S, n, x, par)
+
+    @njit(inline="always")
+    def k_record(par, work, k, out_F, out_Fe):
+        Fb = work[7]
+        Fe = work[8]
+        for s in range(S):
+            for i in range(5):
+                out_F[k, s, i] = Fb[s, i]
+        for i in range(5):
+            out_Fe[k, i] = Fe[i]
+
+    @njit(inline="always")
+    def k_progress(par, t):
+        pass
+
+    return Kernels(k_make_work, k_rhs, k_begin, k_end, k_check, k_record, k_progress, 2 * n)
 
 
 def model_id(par) -> int:

@@ -23,7 +23,7 @@ import os
 import time
 from dataclasses import dataclass
 
-__all__ = ["Task", "tasks", "run_task", "prime"]
+__all__ = ["Task", "SupportsTask", "tasks", "supports_tasks", "run_task", "prime"]
 
 #: Force models (``model.force``, ``model.reading``) primed for every case.
 MODELS = (
@@ -97,11 +97,60 @@ def tasks(full: bool = False) -> list[Task]:
                 if full and integrator == "rk4":
                     out.append(Task(case, force, reading, integrator, batch=True))
                     out.append(Task(case, force, reading, integrator, dofs="all", batch=True))
+    return out + supports_tasks(full)
+
+
+@dataclass(frozen=True)
+class SupportsTask(Task):
+    """A short run of a built-in ``[[supports]]`` case (system kind 2, one loop per
+    number of supports and coordinates, ``docs/core.md``) as ``rebdyn run`` makes it,
+    with its own accelerometer (``[measurement]``) when it has one. ``shape`` names the
+    loop's model id (supports, DOF set, housings): :func:`prime` compiles one task per
+    shape first and lets the others load it."""
+
+    shape: str = ""
+
+    def label(self) -> str:
+        return f"{self.case}: {self.force}, {self.integrator} ({self.shape})"
+
+    def overrides(self, fy: str | None) -> list[str]:
+        return [f'integrator.method="{self.integrator}"', 'run.duration="2 ms"',
+                'run.transient="0 s"']
+
+
+def supports_tasks(full: bool = False) -> list[Task]:
+    """The ``[[supports]]`` built-ins (the two-bearing rotor, the fault cases) with their
+    own integrator; ``full`` adds the other integrators of a supported rotor."""
+    from .cases.supports import read_supports_case, supports_builtin_names
+    from .supports_run import METHODS
+
+    out = []
+    for case in supports_builtin_names():
+        sc = read_supports_case(case)[0]
+        shape = (f"{len(sc.supports)} supports, {sc.model.dofs}, "
+                 f"{sum(s.housing is not None for s in sc.supports)} housings")
+        own = sc.integrator.method
+        for integrator in (list(dict.fromkeys([own, *METHODS])) if full else [own]):
+            out.append(SupportsTask(case, "restoring", None, integrator, shape=shape))
     return out
+
+
+def _run_supports_task(task: SupportsTask) -> float:
+    from .cases.supports import read_supports_case
+    from .supports_cli import plan_supports, supports_summary
+    from .supports_run import simulate_supported
+
+    t0 = time.perf_counter()
+    sc, base = read_supports_case(task.case, task.overrides(None))
+    system, opts = plan_supports(sc, base)
+    supports_summary(simulate_supported(system, opts.pop("duration"), **opts))
+    return time.perf_counter() - t0
 
 
 def run_task(task: Task) -> float:
     """Run one warm-up task as ``rebdyn run`` would; returns its seconds."""
+    if isinstance(task, SupportsTask):
+        return _run_supports_task(task)
     from .analysis.summary import run_summary
     from .cases import read_case, resolve
     from .cases.loader import builtin_text
@@ -165,7 +214,7 @@ def prime(jobs: int | None = None, full: bool = False, report=print) -> float:
         seen: set = set()
         waves: tuple[list, list] = ([], [])
         for t in rest:
-            key = (t.force, t.reading, t.integrator, t.dofs, t.batch)
+            key = (t.force, t.reading, t.integrator, t.dofs, t.batch, getattr(t, "shape", ""))
             waves[key in seen].append(t)
             seen.add(key)
         ctx = mp.get_context("spawn")  # no fork of a process with Numba threads

@@ -170,3 +170,32 @@ def test_warmup_runs_are_valid_cases_of_the_same_settings(case):
         assert c.bearing == full.bearing and c.rotor == full.rotor and c.loads == full.loads
         assert c.integrator.steps_per_revolution == full.integrator.steps_per_revolution
         assert c.run.si("duration") < full.run.si("duration")
+
+
+def test_warmup_runs_the_supports_builtins_as_rebdyn_run_does():
+    """Each ``[[supports]]`` built-in (system kind 2) is warmed with its own integrator
+    (--all: every integrator of a supported rotor), and the run is its case with only
+    the integrator and a short duration changed: the same supports, rotor, DOF set and
+    accelerometer, so the loop it compiles is the one of the case's first full run."""
+    from rebdyn.cases.supports import read_supports_case, supports_builtin_names
+    from rebdyn.supports_run import METHODS
+    from rebdyn.units import to_si
+    from rebdyn.warmup import supports_tasks
+
+    runs, full = supports_tasks(), supports_tasks(full=True)
+    assert set(runs) <= set(tasks()) and set(full) <= set(tasks(full=True))
+    names = supports_builtin_names()
+    assert "two-bearing-rotor" in names and len(names) > 1
+    for case in names:
+        sc, _ = read_supports_case(case)
+        assert [t.integrator for t in runs if t.case == case] == [sc.integrator.method]
+        mine = [t for t in full if t.case == case]
+        assert {t.integrator for t in mine} == set(METHODS)
+        for t in mine:
+            c, _ = read_supports_case(case, t.overrides(None))
+            assert c.integrator.method == t.integrator
+            assert (c.supports, c.rotor, c.model, c.measurement, c.speed) == (
+                sc.supports, sc.rotor, sc.model, sc.measurement, sc.speed)
+            assert c.integrator.steps_per_revolution == sc.integrator.steps_per_revolution
+            assert (to_si(c.run.duration, "time", "d") < to_si(sc.run.duration, "time", "d"))
+            assert t.shape.startswith(f"{len(sc.supports)} supports, {sc.model.dofs}")
