@@ -21,6 +21,8 @@ import numpy as np
 from numba import njit
 
 from rebdyn import supports_rhs as sr
+from rebdyn.integrate._common import LOOP_OPTIONS
+from rebdyn.integrate.model import borrowed, keep_alive
 from rebdyn.supports_run import simulate_supported
 
 from .timing import best_time
@@ -33,8 +35,16 @@ STEPS = 40_000
 @njit(cache=True)
 def _kernels_only(par, xs, repeats):
     """The bearing kernels of every support at each state, ``repeats`` times:
-    what the rhs spends in them (d = T(z) u - E h, then the kind's kernel)."""
-    work = sr.make_work(par)
+    what the rhs spends in them (d = T(z) u - E h, then the kind's kernel), on borrowed
+    views of ``par`` and ``work`` as the loops take them (no reference count per read)."""
+    owned = sr.make_work(par)
+    acc = _kernels_borrowed(borrowed(par), borrowed(owned), xs, repeats)
+    keep_alive(owned)
+    return acc
+
+
+@njit(**LOOP_OPTIONS)  # compiled as the loops are (docs/core.md)
+def _kernels_borrowed(par, work, xs, repeats):
     u5, v5, d5, dv5, W, K, q = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
     n = par[1][sr.SI_N]
     rmap = par[2]
