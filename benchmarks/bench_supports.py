@@ -10,7 +10,7 @@ Rows (never asserted in tests):
   10 coordinates) at a constant 6000 rpm;
 - for each supported case, the time of the bearing kernels alone (four calls
   per support per step, as RK4 makes, at the saved states of the run) and its
-  share of the step.
+  share of the step; for the paper bearing, the step's ratio to kind 1's.
 """
 
 from __future__ import annotations
@@ -21,6 +21,8 @@ import numpy as np
 from numba import njit
 
 from rebdyn import supports_rhs as sr
+from rebdyn.integrate._common import LOOP_OPTIONS
+from rebdyn.integrate.model import borrowed, keep_alive
 from rebdyn.supports_run import simulate_supported
 
 from .timing import best_time
@@ -33,8 +35,16 @@ STEPS = 40_000
 @njit(cache=True)
 def _kernels_only(par, xs, repeats):
     """The bearing kernels of every support at each state, ``repeats`` times:
-    what the rhs spends in them (d = T(z) u - E h, then the kind's kernel)."""
-    work = sr.make_work(par)
+    what the rhs spends in them (d = T(z) u - E h, then the kind's kernel), on borrowed
+    views of ``par`` and ``work`` as the loops take them (no reference count per read)."""
+    owned = sr.make_work(par)
+    acc = _kernels_borrowed(borrowed(par), borrowed(owned), xs, repeats)
+    keep_alive(owned)
+    return acc
+
+
+@njit(**LOOP_OPTIONS)  # compiled as the loops are (docs/core.md)
+def _kernels_borrowed(par, work, xs, repeats):
     u5, v5, d5, dv5, W, K, q = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
     n = par[1][sr.SI_N]
     rmap = par[2]
@@ -121,8 +131,10 @@ def run() -> list[dict]:
     one, sups = _paper_systems()
     rows = [_single_row(one)]
     for d, s in sups.items():
-        rows += _supported_rows(f"paper bearing as one support, {d}", s, (SPEED, SPEED, 0.0), 256,
-                                "classical")
+        got = _supported_rows(f"paper bearing as one support, {d}", s, (SPEED, SPEED, 0.0), 256,
+                              "classical")
+        got[0]["vs_kind_1"] = f"{got[0]['value'] / rows[0]['value']:.2f}x"
+        rows += got
     two = build_supported_rotor(*read_supports_case("two-bearing-rotor"))
     w = 6000 * math.pi / 30
     rows += _supported_rows("two-bearing-rotor, two supports in housings, 6000 rpm", two,
