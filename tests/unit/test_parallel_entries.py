@@ -1,6 +1,6 @@
-"""The integrator entries are compiled with ``parallel=True`` and
-``error_model="numpy"`` for speed (``integrate._common.LOOP_OPTIONS``); the same
-loops compiled serially with Numba's default options must give the same bits."""
+"""The integrator entries are compiled with ``parallel=True`` for speed
+(``integrate._common.LOOP_OPTIONS``); the same loops compiled serially must
+give the same bits."""
 
 import math
 
@@ -36,7 +36,7 @@ def _dop853_serial(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
 
 
 def test_entries_are_compiled_with_the_parallel_pipeline():
-    assert LOOP_OPTIONS["parallel"] is True and LOOP_OPTIONS["error_model"] == "numpy"
+    assert LOOP_OPTIONS["parallel"] is True
     assert rk4_entry.targetoptions.get("parallel")
 
 

@@ -23,11 +23,7 @@ __all__ = ["LOOP_OPTIONS", "Raw", "failure", "atol_vector", "save_times", "refus
 #: reference-count operations (counted in the LLVM IR) and runs 2-2.3x faster
 #: (RK4 step 0.95 -> 0.41 us, DOPRI5 step 1.65 -> 0.81 us on the planar paper
 #: case), with the same bits (tested). ``nogil``: the progress thread runs meanwhile.
-#: ``error_model="numpy"``: no zero-division test and raise per division in the loops
-#: and the kernels inlined into them (their divisors, step sizes and masses, are never
-#: zero; the same bits, tested); a division by zero would give inf or NaN, which the
-#: loops' state check stops with status 1 (or the adaptive step control with 4).
-LOOP_OPTIONS = {"cache": True, "nogil": True, "parallel": True, "error_model": "numpy"}
+LOOP_OPTIONS = {"cache": True, "nogil": True, "parallel": True}
 
 # Numba warns that these entries have nothing to parallelise: expected, so
 # silenced for the serial entries of rebdyn's integrator modules only (the

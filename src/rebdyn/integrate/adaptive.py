@@ -119,7 +119,6 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
         last = t + 1.0000001 * h >= t_end
         if last:
             h = t_end - t
-        err = 0.0
         for st in range(1, 7):
             for i in range(n2):
                 acc = 0.0
@@ -127,19 +126,16 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                     acc += _A[st, j] * k[j, i]
                 yt[i] = y[i] + h * acc
             model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
-            if st < 6:
-                for i in range(n2):
-                    k[st, i] = kst[i]
-            else:
-                # yt holds the 5th-order solution, kst its derivative (FSAL): the
-                # error norm in the same pass as the copy of the last stage
-                for i in range(n2):
-                    k[6, i] = kst[i]
-                    e = 0.0
-                    for j in range(7):
-                        e += _E[j] * k[j, i]
-                    sk = atol[i] + rtol * max(abs(y[i]), abs(yt[i]))
-                    err += (h * e / sk) ** 2
+            for i in range(n2):
+                k[st, i] = kst[i]
+        # yt now holds the 5th-order solution, k[6] its derivative (FSAL)
+        err = 0.0
+        for i in range(n2):
+            e = 0.0
+            for j in range(7):
+                e += _E[j] * k[j, i]
+            sk = atol[i] + rtol * max(abs(y[i]), abs(yt[i]))
+            err += (h * e / sk) ** 2
         err = math.sqrt(err / n2)
         if not math.isfinite(err):
             h *= 0.2

@@ -166,15 +166,12 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                     acc += _A[st, j] * k[j, i]
                 yt[i] = y[i] + h * acc
             model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
-            if st != _NS - 1:
-                for i in range(n2):
-                    k[st, i] = kst[i]
-            else:
-                # the error norm in the same pass as the copy of stage 11
+            for i in range(n2):
+                k[st, i] = kst[i]
+            if st == _NS - 1:
                 err5 = 0.0
                 err3 = 0.0
                 for i in range(n2):
-                    k[st, i] = kst[i]
                     s8 = 0.0
                     e5 = 0.0
                     e3 = 0.0
