@@ -13,14 +13,11 @@ from pathlib import Path
 
 import rebdyn
 
-#: circles being removed on other branches (empty those at their merge), and one to mend
+#: circles being removed on other branches (empty those at their merge)
 ALLOWED = {
     frozenset({"rebdyn.integrate.adaptive", "rebdyn.integrate.dop853"}),  # branch core
     frozenset({"rebdyn.integrate.batch", "rebdyn.simulation"}),  # branch core
     frozenset({"rebdyn.assembly", "rebdyn.supports"}),  # branch supdyn
-    # bearing_eval dispatches to the defect kernels, which reuse the healthy slice kernel
-    # and layout of kernels.py: to mend by moving bearing_eval into its own module
-    frozenset({"rebdyn.bearings.defect_kernel", "rebdyn.bearings.kernels"}),
 }
 
 

@@ -69,6 +69,7 @@ import numpy as np
 from numba import njit
 
 from ._kutil import clear_outputs
+from .defect_depth import ball_depths
 
 __all__ = [
     "IPB_Z",
@@ -90,6 +91,7 @@ __all__ = [
     "FPB_GYRO",
     "FPB_SIZE",
     "ball_eval",
+    "ball_defect_eval",
     "contact_force",
     "ball_equilibrium",
     "pack_ball_bearing",
@@ -283,9 +285,16 @@ def ball_equilibrium(ia, ir, fpar, one_sided):
     return qi, fia, fir, saa, sar, srr
 
 
-@njit(cache=True)
-def ball_eval(ipar, fpar, u, phi, W, K, q, want_jac):
-    """Reaction, Jacobian and element loads of the 5-DOF ball bearing model."""
+@njit(cache=True, inline="always")
+def _ball_loop(ipar, fpar, u, phi, W, K, q, want_jac, defects):
+    """The element loop of :func:`ball_eval` and :func:`ball_defect_eval`.
+
+    ``defects`` is a constant of each caller (the loop is inlined into it, so
+    the compiler folds it away): ``False`` compiles the healthy kernel, with no
+    defect block read; ``True`` takes the approach the defects take from each
+    ball (:func:`rebdyn.bearings.defect_depth.ball_depths`) off the groove
+    distance, or with centrifugal loading off each contact's free radius.
+    """
     Z = ipar[IPB_Z]
     sides = ipar[IPB_SIDES]
     centrifugal = ipar[IPB_CENTRIFUGAL] != 0
@@ -304,6 +313,10 @@ def ball_eval(ipar, fpar, u, phi, W, K, q, want_jac):
     clear_outputs(W, K, want_jac)
     gr = np.zeros(5)
     ga = np.zeros(5)
+    # with defects: the parameters with both contacts' free radii moved per ball
+    fl = fpar[:FPB_SIZE].copy() if defects else fpar
+    ri0 = fpar[FPB_RI0]
+    ro0 = fpar[FPB_RO0]
     dpsi = 2.0 * math.pi / Z
     cd = math.cos(dpsi)
     sd = math.sin(dpsi)
@@ -315,10 +328,20 @@ def ball_eval(ipar, fpar, u, phi, W, K, q, want_jac):
             c, s = c * cd - s * sd, s * cd + c * sd
         xr = R0 + ux * c + uy * s
         xa = X0 + sgn * (uz + Ri * (tx * s - ty * c))
+        hot = 0.0
+        hit = 0.0
+        if defects:
+            hot, hit = ball_depths(ipar, fpar, IPB_SIZE, j, Z, phi)
         if centrifugal:
-            Q, fa, fr, haa, har, hrr = ball_equilibrium(xa, xr, fpar, one_sided)
+            if defects and hot + hit > 0.0:
+                fl[FPB_RO0] = ro0 + hot
+                fl[FPB_RI0] = ri0 + hit
+                Q, fa, fr, haa, har, hrr = ball_equilibrium(xa, xr, fl, one_sided)
+            else:
+                Q, fa, fr, haa, har, hrr = ball_equilibrium(xa, xr, fpar, one_sided)
         else:
-            Q, fa, fr, haa, har, hrr = contact_force(xa, xr, A, kn, one_sided)
+            r0 = A + (hot + hit) if hot + hit > 0.0 else A
+            Q, fa, fr, haa, har, hrr = contact_force(xa, xr, r0, kn, one_sided)
         q[j] = Q
         if Q <= 0.0:
             continue
@@ -343,6 +366,18 @@ def ball_eval(ipar, fpar, u, phi, W, K, q, want_jac):
             for k in range(i):
                 K[i, k] = K[k, i]
     return nload
+
+
+@njit(cache=True)
+def ball_eval(ipar, fpar, u, phi, W, K, q, want_jac):
+    """Reaction, Jacobian and element loads of the 5-DOF ball bearing model."""
+    return _ball_loop(ipar, fpar, u, phi, W, K, q, want_jac, False)
+
+
+@njit(cache=True)
+def ball_defect_eval(ipar, fpar, u, phi, W, K, q, want_jac):
+    """:func:`ball_eval` of a ball bearing with its defect block (docs/defects.md)."""
+    return _ball_loop(ipar, fpar, u, phi, W, K, q, want_jac, True)
 
 
 def pack_ball_bearing(bearing, speed: float = 0.0):

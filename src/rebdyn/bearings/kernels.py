@@ -44,7 +44,35 @@ import numpy as np
 from numba import njit
 
 from ._kutil import clear_outputs
-from .ball_kernel import ball_eval
+from .ball_kernel import ball_defect_eval, ball_eval
+from .defect_depth import (
+    FPD_A0,
+    FPD_DEPTH,
+    FPD_HALF,
+    FPD_HI,
+    FPD_HO,
+    FPD_JAMP,
+    FPD_KI,
+    FPD_KO,
+    FPD_RATE,
+    FPD_RECORD,
+    FPD_SCALE,
+    FPD_W,
+    IPD_CODE,
+    IPD_ELEM,
+    IPD_FOFF,
+    IPD_FULL,
+    IPD_HEADER,
+    IPD_HI,
+    IPD_JLEN,
+    IPD_JOFF,
+    IPD_LO,
+    IPD_N,
+    IPD_RECORD,
+    IPD_SLIP,
+    roller_depth,
+    slice_depth,
+)
 from .table_kernel import table_eval
 
 __all__ = [
@@ -71,45 +99,25 @@ __all__ = [
     "FP_HEADER",
     "roller_eval",
     "roller_planar",
+    "roller_defect_eval",
+    "roller_defect_planar",
     "bearing_eval",
     "slice_load",
+    # the defect block's slots (rebdyn.bearings.defect_depth), read here by their users
+    "IPD_N", "IPD_FOFF", "IPD_FULL", "IPD_HEADER", "IPD_CODE", "IPD_ELEM", "IPD_LO", "IPD_HI",
+    "IPD_SLIP", "IPD_JOFF", "IPD_JLEN", "IPD_RECORD", "FPD_A0", "FPD_RATE", "FPD_HALF",
+    "FPD_SCALE", "FPD_W", "FPD_HO", "FPD_HI", "FPD_KO", "FPD_KI", "FPD_JAMP", "FPD_DEPTH",
+    "FPD_RECORD",
 ]
 
 KIND_ROLLER = 1
 KIND_BALL = 2  # reserved for ball bearings
 KIND_TABLE = 3
 # a bearing with localized defects: its base kind + KIND_DEFECT, the base arrays
-# followed by a defect block (rebdyn.bearings.defect_kernel, docs/defects.md)
+# followed by a defect block (rebdyn.bearings.defect_depth, docs/defects.md)
 KIND_DEFECT = 10
 KIND_ROLLER_DEFECT = KIND_ROLLER + KIND_DEFECT
 KIND_BALL_DEFECT = KIND_BALL + KIND_DEFECT
-
-# defect block: ipar after the base slots holds [count, fpar offset of the
-# records], then one integer record per defect; fpar one float record each
-IPD_N = 0
-IPD_FOFF = 1
-IPD_FULL = 2  # 1: every defect covers every slice (a flat roller set keeps the planar path)
-IPD_HEADER = 3
-IPD_CODE = 0  # 1 outer race, 2 inner race, 3 element
-IPD_ELEM = 1  # defective element (code 3)
-IPD_LO = 2  # covered slices [lo, hi) (rollers)
-IPD_HI = 3
-IPD_SLIP = 4  # 1: jitter table present
-IPD_JOFF = 5  # fpar offset of the jitter table
-IPD_JLEN = 6
-IPD_RECORD = 8
-FPD_A0 = 0  # centre angle at phi = 0, rad
-FPD_RATE = 1  # d(angle)/d(phi): 0 outer, 1/c inner, spin/c element
-FPD_HALF = 2  # half angular width, rad
-FPD_SCALE = 3  # arc length per radian, m
-FPD_W = 4  # circumferential length, m
-FPD_HO = 5  # effective depth at the outer contact, m
-FPD_HI = 6  # effective depth at the inner contact, m
-FPD_KO = 7  # edge curvature 1/2 (1/r - 1/Ro), 1/m (0: sharp edges)
-FPD_KI = 8  # edge curvature 1/2 (1/r + 1/Ri)
-FPD_JAMP = 9  # jitter amplitude, rad (slip x spacing)
-FPD_DEPTH = 10  # nominal depth, m (record only)
-FPD_RECORD = 12
 
 # integer parameter slots (roller)
 IP_Z = 0
@@ -182,9 +190,16 @@ def slice_load(delta, fpar, centrifugal):
     return ci * ti * x, ki * ko / (ki + ko)
 
 
-@njit(cache=True)
-def roller_eval(ipar, fpar, u, phi, W, K, q, want_jac):
-    """Reaction, Jacobian and element loads of the roller slice model."""
+@njit(cache=True, inline="always")
+def _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, defects):
+    """The element loop of :func:`roller_eval` and :func:`roller_defect_eval`.
+
+    ``defects`` is a constant of each caller (the loop is inlined into it, so
+    the compiler folds it away): ``False`` compiles the healthy kernel, with no
+    defect block read; ``True`` subtracts the approach each defect takes
+    (:func:`rebdyn.bearings.defect_depth.roller_depth`, ``slice_depth``) from
+    the deflection of the roller, or of the slices a defect covers.
+    """
     Z = ipar[IP_Z]
     ns = ipar[IP_NS]
     flat = ipar[IP_FLAT] != 0
@@ -208,9 +223,14 @@ def roller_eval(ipar, fpar, u, phi, W, K, q, want_jac):
             c, s = c * cd - s * sd, s * cd + c * sd
         a = ux * c + uy * s - half_gap
         b = ty * c - tx * s
+        # defects: total depth, and whether every defect that bites covers all slices
+        htot = 0.0
+        full = True
+        if defects:
+            htot, full = roller_depth(ipar, fpar, IP_SIZE, j, Z, phi, ns)
         qj = 0.0
-        if flat and b == 0.0:
-            qs, dqs = slice_load(a, fpar, centrifugal)
+        if flat and b == 0.0 and full:
+            qs, dqs = slice_load(a - htot if htot > 0.0 else a, fpar, centrifugal)
             if qs > 0.0:
                 qj = ns * qs
                 W[0] += qj * c
@@ -230,6 +250,8 @@ def roller_eval(ipar, fpar, u, phi, W, K, q, want_jac):
             for k in range(ns):
                 z = fpar[FP_HEADER + k]
                 d = a + b * z - fpar[FP_HEADER + ns + k]
+                if defects and htot > 0.0:
+                    d = slice_depth(d, ipar, fpar, IP_SIZE, k, j, Z, phi)
                 qs, dqs = slice_load(d, fpar, centrifugal)
                 if qs > 0.0:
                     qj += qs
@@ -269,18 +291,22 @@ def roller_eval(ipar, fpar, u, phi, W, K, q, want_jac):
     return nload
 
 
-@njit(cache=True, inline="always")
-def roller_planar(ipar, fpar, ux, uy, phi, W, q):
-    """:func:`roller_eval` without the Jacobian for a flat roller set and a
-    shaft that only translates in its plane (``uz = thx = thy = 0``).
+@njit(cache=True)
+def roller_eval(ipar, fpar, u, phi, W, K, q, want_jac):
+    """Reaction, Jacobian and element loads of the roller slice model."""
+    return _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, False)
 
-    Every roller then takes the lumped path of :func:`roller_eval` (no tilt,
-    no profile drop), so this is the same arithmetic in the same order, and
-    gives the same bits, with the slice and tilt branches, the Jacobian and
-    the 5-component outputs left out: the planar time loops call it ~4x per
-    step, and it runs in ~40 % of the general kernel's time there. Writes
-    ``W`` (5,) and ``q`` (Z,); returns the number of loaded rollers.
-    """
+
+@njit(cache=True)
+def roller_defect_eval(ipar, fpar, u, phi, W, K, q, want_jac):
+    """:func:`roller_eval` of a roller bearing with its defect block (docs/defects.md)."""
+    return _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, True)
+
+
+@njit(cache=True, inline="always")
+def _planar_loop(ipar, fpar, ux, uy, phi, W, q, defects):
+    """The element loop of :func:`roller_planar` and :func:`roller_defect_planar`
+    (``defects``: a constant of the caller, as in :func:`_roller_loop`)."""
     Z = ipar[IP_Z]
     ns = ipar[IP_NS]
     centrifugal = ipar[IP_CENTRIFUGAL] != 0
@@ -295,8 +321,12 @@ def roller_planar(ipar, fpar, ux, uy, phi, W, q):
     for j in range(Z):
         if j > 0:
             c, s = c * cd - s * sd, s * cd + c * sd
+        a = ux * c + uy * s - half_gap
+        htot = 0.0
+        if defects:
+            htot, _ = roller_depth(ipar, fpar, IP_SIZE, j, Z, phi, ns)
         qj = 0.0
-        qs, _ = slice_load(ux * c + uy * s - half_gap, fpar, centrifugal)
+        qs, _ = slice_load(a - htot if htot > 0.0 else a, fpar, centrifugal)
         if qs > 0.0:
             qj = ns * qs
             wx += qj * c
@@ -311,7 +341,27 @@ def roller_planar(ipar, fpar, ux, uy, phi, W, q):
     return nload
 
 
-from .defect_kernel import ball_defect_eval, roller_defect_eval  # noqa: E402
+@njit(cache=True, inline="always")
+def roller_planar(ipar, fpar, ux, uy, phi, W, q):
+    """:func:`roller_eval` without the Jacobian for a flat roller set and a
+    shaft that only translates in its plane (``uz = thx = thy = 0``).
+
+    Every roller then takes the lumped path of :func:`roller_eval` (no tilt,
+    no profile drop), so this is the same arithmetic in the same order, and
+    gives the same bits, with the slice and tilt branches, the Jacobian and
+    the 5-component outputs left out: the planar time loops call it ~4x per
+    step, and it runs in ~40 % of the general kernel's time there. Writes
+    ``W`` (5,) and ``q`` (Z,); returns the number of loaded rollers.
+    """
+    return _planar_loop(ipar, fpar, ux, uy, phi, W, q, False)
+
+
+@njit(cache=True, inline="always")
+def roller_defect_planar(ipar, fpar, ux, uy, phi, W, q):
+    """:func:`roller_planar` with the defect block, for a flat roller set whose
+    defects all cover the whole length (``IPD_FULL``): the same arithmetic as
+    :func:`roller_defect_eval`'s lumped path, so the same bits."""
+    return _planar_loop(ipar, fpar, ux, uy, phi, W, q, True)
 
 
 @njit(cache=True)
