@@ -18,6 +18,19 @@ statement; the switches, constants of each compiled entry, are:
 
 Every copy returns ``(status, t, accepted, rejected, saved, evaluations)``,
 the last the exact number of right-hand-side calls.
+
+Why copies: the loops of ``src/rebdyn/integrate/`` take one compile-time
+parameter, the model id ``mid`` (:mod:`rebdyn.integrate.model`), and their
+stage sums and stage calls are written inline, so a variant cannot be asked of
+them. What would let each variant be an entry of a few lines around the real
+loop instead of a copy: a second literal parameter of ``dopri5_loop`` /
+``dop853_loop`` (or a field of the model id) read by two inline overloads, a
+stage sum (full tableau or nonzero entries) and a stage call (scratch row or a
+view ``k[st]``), as :mod:`rebdyn.integrate.model` selects the model functions
+by ``mid``. The ``error_model`` switch needs no change there: an entry
+``@njit(error_model="numpy")`` around the inline loop measures it. (Since the
+compiled core, the loops already evaluate each stage into a scratch row: this
+file's ``scratch`` switch is their own form, its ``copy`` the earlier one.)
 """
 
 from __future__ import annotations
