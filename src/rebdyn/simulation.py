@@ -15,19 +15,24 @@ import math
 
 import xarray as xr
 
-from .bearings import catalogue
-from .bearings.model import build_model
+from .cases.paper import paper_case, paper_inputs
 from .errors import InputError
 from .integrate import RK4, Adaptive, SaveAt, ScipyIVP, solver_from
 from .results import to_dataset
-from .rotor import Rotor, Unbalance
 from .run_setup import initial_state, run_attrs
-from .system import Speed, System, build_system, dof_count, pack
+from .system import System, dof_count, pack
 
-__all__ = ["simulate", "paper_case", "initial_state", "run_attrs", "PAPER_ROTOR_MASS",
+__all__ = ["simulate", "paper_case", "initial_state", "run_attrs",
+           "PAPER_ROTOR_MASS",  # noqa: F822  (module __getattr__)
            "simulate_batch"]
 
-PAPER_ROTOR_MASS = 2.14  # kg, Wang & Zhu (2019) section 5
+
+def __getattr__(name: str):
+    """``PAPER_ROTOR_MASS``: the paper case's rotor mass, kg, as the built-in case
+    ``wang-zhu-2019`` gives it (:func:`rebdyn.cases.paper.paper_inputs`, PEP 562)."""
+    if name == "PAPER_ROTOR_MASS":
+        return paper_inputs().mass
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def simulate(
@@ -95,50 +100,6 @@ def simulate(
     attrs = run_attrs(system, solver, save, t_end, ndof, (u, v, theta0, phi0, label),
                       bound_factor)
     return to_dataset(raw, packed, attrs)
-
-
-def paper_case(
-    speed_rpm: float = 11000.0,
-    Wy: float = 3000.0,
-    eccentricity: float = 5e-6,
-    force="restoring",
-    unbalance: str = "paper",
-    alpha: float = 1e-2,
-    beta: float = 1e-6,
-    phi0: float = math.pi / 2,
-    clearance: float | None = 60e-6,
-    centrifugal: bool = False,
-    rotor: Rotor | None = None,
-    **force_options,
-) -> System:
-    """The Wang & Zhu (2019) case study (section 5) as a :class:`System`.
-
-    SKF NU306 ECJ with 60 um diametral clearance, m = 2.14 kg (``Ib``, ``Ip``
-    of a solid steel shaft of 30 mm diameter and that mass, our assumption),
-    ``alpha = 1e-2``, ``beta = 1e-6``, a roller on the +y load line at t = 0
-    (``phi0 = 90 deg``), load ``Wy`` only.
-
-    Parameters
-    ----------
-    speed_rpm : float
-        Constant shaft speed, rpm.
-    Wy : float
-        Static radial load, N.
-    force : str or force-model object
-        ``restoring``, ``wang-zhu`` (``reading=``), ``time-varying-stiffness``
-        (``reference_load=`` required) or a model object.
-    centrifugal : bool
-        Include the roller centrifugal loads at this speed (the paper does not).
-    """
-    b = catalogue.get("NU306 ECJ", clearance=clearance)
-    speed = Speed.rpm(speed_rpm)
-    model = build_model(b, speed=speed.start if centrifugal else 0.0)
-    rotor = Rotor.solid_shaft(PAPER_ROTOR_MASS, 0.03) if rotor is None else rotor
-    return build_system(
-        rotor, model, [0.0, float(Wy), 0.0, 0.0, 0.0], speed, force=force,
-        unbalance=Unbalance(unbalance, eccentricity), alpha=alpha, beta=beta, phi0=phi0,
-        **force_options,
-    )
 
 
 from .integrate.batch import simulate_batch  # noqa: E402  (re-export: many points at once)

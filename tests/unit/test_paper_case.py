@@ -61,11 +61,12 @@ def _same_description(a, b):
         assert np.array_equal(da[k], db[k], equal_nan=isinstance(da[k], float)), k
 
 
-def test_simulation_paper_case_is_the_same_system():
-    # rebdyn.simulation.paper_case restates the inputs until it re-exports this one
-    from rebdyn.simulation import paper_case as old
+def test_simulation_paper_case_is_this_one():
+    # rebdyn.simulation re-exports it (its inputs are nowhere else), and its rotor mass
+    from rebdyn import simulation
 
-    _same_description(paper_case(Wy=2000.0), old(Wy=2000.0))
+    assert simulation.paper_case is paper_case
+    assert simulation.PAPER_ROTOR_MASS == paper_inputs().mass == 2.14
 
 
 def test_the_case_file_gives_the_same_inputs():

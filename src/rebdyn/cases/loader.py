@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +15,7 @@ from pydantic import ValidationError
 from ..bearings.bearing_file import pydantic_error, read_toml
 from ..errors import InputError
 from ..units import shown
+from .builtins import _builtin_files, builtin_data, builtin_names, builtin_text
 from .overrides import apply_overrides
 from .schema import Case
 
@@ -34,30 +34,6 @@ __all__ = [
     "resolve",
     "check_record_size",
 ]
-
-
-def _builtin_files() -> dict[str, Any]:
-    folder = resources.files(__package__) / "data"
-    return {p.name[:-5]: p for p in folder.iterdir() if p.name.endswith(".toml")}
-
-
-def builtin_names() -> list[str]:
-    """Names of the built-in cases."""
-    return sorted(_builtin_files())
-
-
-def builtin_text(name: str) -> str:
-    """The TOML text of a built-in case."""
-    files = _builtin_files()
-    if name not in files:
-        known = ", ".join(builtin_names())
-        raise InputError(f"case '{name}' is not built in: known cases are {known}")
-    return files[name].read_text(encoding="utf-8")
-
-
-def builtin_data(name: str) -> dict[str, Any]:
-    """The mapping of a built-in case as written in its TOML (a fresh copy)."""
-    return tomllib.loads(builtin_text(name))
 
 
 def builtin(name: str, overrides: list[str] | None = None) -> Case:

@@ -61,10 +61,13 @@ def _in_unit(value, unit: str, dimension: str) -> float:
 
 @lru_cache(maxsize=1)
 def paper_inputs() -> PaperInputs:
-    """The inputs of the built-in ``wang-zhu-2019`` case (read once)."""
-    from .loader import builtin
+    """The inputs of the built-in ``wang-zhu-2019`` case (read once; validated as
+    :func:`rebdyn.cases.builtin` does, read through :mod:`rebdyn.cases.builtins` so
+    that :mod:`rebdyn.simulation` can re-export :func:`paper_case` without a circle)."""
+    from .builtins import builtin_data
+    from .schema import Case
 
-    c = builtin(PAPER_CASE)
+    c = Case.model_validate(builtin_data(PAPER_CASE))
     fx, fy, fz, mx, my = c.loads.vector()
     if any((fx, fz, mx, my)):  # pragma: no cover - the case file says otherwise
         raise ValueError(f"case {PAPER_CASE!r}: the paper's load is Wy only")
