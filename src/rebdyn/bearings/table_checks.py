@@ -116,13 +116,7 @@ def validate_table(t) -> None:
             )
     if d[0] < 0.0:
         raise InputError(pre + f"deflection {um(d[0])} is negative: deflections are radii, >= 0")
-    steps = np.flatnonzero(np.diff(d) <= 0.0)
-    if steps.size:
-        k = steps[0]
-        raise InputError(
-            pre + f"deflection {um(d[k + 1])} follows {um(d[k])}: deflections must be "
-            "strictly increasing"
-        )
+    _check_increasing(d, "deflection", um, pre)
     P = 2.0 * math.pi / t.elements
     if a[0] < 0.0 or a[-1] >= P * (1.0 - PERIOD_RTOL):
         bad_a = a[0] if a[0] < 0.0 else a[-1]
@@ -131,13 +125,7 @@ def validate_table(t) -> None:
             f"[0, 360/Z) = [0, {math.degrees(P):.6g}) deg for Z = {t.elements} "
             "(360/Z is the same position as 0: drop it)"
         )
-    steps = np.flatnonzero(np.diff(a) <= 0.0)
-    if steps.size:
-        k = steps[0]
-        raise InputError(
-            pre + f"cage angle {deg(a[k + 1])} follows {deg(a[k])}: cage angles must be "
-            "strictly increasing"
-        )
+    _check_increasing(a, "cage angle", deg, pre)
     _check_coverage(a, t.elements, pre)
     neg = np.argwhere(f < 0.0)
     if neg.size:
@@ -170,6 +158,17 @@ def validate_table(t) -> None:
             pre + f"force_perp = {fp[i, k]:.6g} N at cage angle {deg(a[i])}, deflection "
             f"{um(d[k])} where force = 0: with no element loaded both components "
             "must be 0"
+        )
+
+
+def _check_increasing(v: np.ndarray, name: str, shown, pre: str) -> None:
+    """One InputError line at the first value of ``v`` that does not exceed the one before."""
+    steps = np.flatnonzero(np.diff(v) <= 0.0)
+    if steps.size:
+        k = steps[0]
+        raise InputError(
+            pre + f"{name} {shown(v[k + 1])} follows {shown(v[k])}: {name}s must be "
+            "strictly increasing"
         )
 
 

@@ -75,6 +75,18 @@ def _parse_header(cells: list[str], lineno: int, where: str) -> list[tuple[str, 
 _UNIT_HINTS = {"angle": ("deg", "rad"), "length": ("m", "mm", "um"), "force": ("N", "kN")}
 
 
+def _meta_number(meta: dict, key: str, rule: str, check, where: str):
+    """The number of the ``# key = value`` line of a table file, checked by
+    ``check(value, where)``; one InputError line naming the line when it is not one."""
+    val, ln = meta[key]
+    try:
+        number = float(val)
+    except ValueError:
+        raise InputError(f"{where} line {ln}: {key} = {val!r} is invalid: it must be {rule}"
+                         ) from None
+    return check(number, f"{where} line {ln}")
+
+
 def read_table(path, elements=None, cage_ratio=None) -> LoadTable:
     """Read and validate a planar radial load–deflection table from CSV.
 
@@ -132,25 +144,12 @@ def read_table(path, elements=None, cage_ratio=None) -> LoadTable:
                 f"{where}: the number of elements is missing: add a line '# elements = 11' "
                 "or pass elements="
             )
-        val, ln = meta["elements"]
-        try:
-            elements = float(val)
-        except ValueError:
-            raise InputError(
-                f"{where} line {ln}: elements = {val!r} is invalid: it must be a whole number >= 3"
-            ) from None
-        elements = check_elements(elements, f"{where} line {ln}")
+        elements = _meta_number(meta, "elements", "a whole number >= 3", check_elements, where)
     else:
         elements = check_elements(elements, "argument")
     if cage_ratio is None and "cage_ratio" in meta:
-        val, ln = meta["cage_ratio"]
-        try:
-            cage_ratio = float(val)
-        except ValueError:
-            raise InputError(
-                f"{where} line {ln}: cage_ratio = {val!r} is invalid: it must be a number in (0, 1)"
-            ) from None
-        cage_ratio = check_cage_ratio(cage_ratio, f"{where} line {ln}")
+        cage_ratio = _meta_number(meta, "cage_ratio", "a number in (0, 1)", check_cage_ratio,
+                                  where)
     designation = meta["designation"][0] if "designation" in meta else path.stem
 
     names = [c for c, _ in cols]
