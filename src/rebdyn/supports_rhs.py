@@ -380,7 +380,8 @@ def supported_kernels(force: int, supports: int, ndof: int):
     """The kernels of :mod:`rebdyn.integrate.model` for the supported rotor with
     ``supports`` supports and ``ndof`` coordinates: :func:`rhs_body` and
     :func:`check_body` with both numbers compile-time constants (closures, as the
-    single-bearing kind's), all ``inline="always"``, so the loop calls no function per
+    single-bearing kind's), all ``inline="always"`` (and LLVM inlines the model's hooks
+    into the loop, :mod:`rebdyn.integrate.model`), so the loop calls no function per
     stage but the bearing kernels (outside the kernels a one-support step cost 1.04 us
     with the non-inlined ``rhs``, 0.14 us now: ``docs/core.md``, "The supported rotor")."""
     from .forces.restoring import FM_RESTORING

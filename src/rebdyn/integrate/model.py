@@ -5,8 +5,9 @@ An integrator sees a model only through a *model id* ``mid`` (an integer,
 compiled entry calls ``numba.literally(mid)``, so Numba compiles (and caches
 on disk) one machine-code version of the loop per id value, and calls the
 model through the functions below. Each is a Numba ``@overload`` whose typing
-asks :func:`kernels` for the compiled kernels of that id and inlines them
-into the loop: no run-time dispatch, no Python call per step.
+asks :func:`kernels` for the compiled kernels of that id; its impl is compiled
+as a function of its own that LLVM inlines into the loop (``forceinline``):
+no run-time dispatch, no call and no Python call per step.
 
 ===========================================  ===================================
 ``model_make_work(mid, par)``                scratch arrays of the kernels
@@ -88,7 +89,8 @@ def keep_alive(owner):
 
 
 class Kernels(NamedTuple):
-    """The compiled functions of one model id (all ``@njit``, best ``inline="always"``)."""
+    """The compiled functions of one model id (all ``@njit``, best ``inline="always"``:
+    Numba inlines them into the overload's impl, LLVM that impl into the loop)."""
 
     make_work: Callable  # (par) -> work
     rhs: Callable  # (t, x, dx, par, work)
@@ -136,6 +138,12 @@ def kernels(mid: int) -> Kernels:
     return got
 
 
+#: The overloads' impls are compiled as functions of their own, which LLVM inlines into
+#: the loop (``alwaysinline``): Numba's IR-level ``inline="always"`` here made a cold
+#: compile of a loop 3-7x main's (``docs/core.md``, "Compile time").
+_FORCE = {"forceinline": True}
+
+
 def _literal(mid) -> int | None:
     return mid.literal_value if isinstance(mid, types.IntegerLiteral) else None
 
@@ -181,7 +189,7 @@ def model_state_size(mid):  # pragma: no cover
     raise NotImplementedError("compiled code only")
 
 
-@overload(model_state_size, inline="always", prefer_literal=True)
+@overload(model_state_size, prefer_literal=True, jit_options=_FORCE)
 def _ov_state_size(mid):
     m = _literal(mid)
     if m is None:
@@ -190,7 +198,7 @@ def _ov_state_size(mid):
     return lambda mid: size
 
 
-@overload(model_make_work, inline="always", prefer_literal=True)
+@overload(model_make_work, prefer_literal=True, jit_options=_FORCE)
 def _ov_make_work(mid, par):
     m = _literal(mid)
     if m is None:
@@ -203,7 +211,7 @@ def _ov_make_work(mid, par):
     return impl
 
 
-@overload(model_rhs, inline="always", prefer_literal=True)
+@overload(model_rhs, prefer_literal=True, jit_options=_FORCE)
 def _ov_rhs(mid, t, x, dx, par, work):
     m = _literal(mid)
     if m is None:
@@ -216,7 +224,7 @@ def _ov_rhs(mid, t, x, dx, par, work):
     return impl
 
 
-@overload(model_begin_step, inline="always", prefer_literal=True)
+@overload(model_begin_step, prefer_literal=True, jit_options=_FORCE)
 def _ov_begin_step(mid, t, x, par, work):
     m = _literal(mid)
     if m is None:
@@ -229,7 +237,7 @@ def _ov_begin_step(mid, t, x, par, work):
     return impl
 
 
-@overload(model_end_step, inline="always", prefer_literal=True)
+@overload(model_end_step, prefer_literal=True, jit_options=_FORCE)
 def _ov_end_step(mid, x, par, work):
     m = _literal(mid)
     if m is None:
@@ -242,7 +250,7 @@ def _ov_end_step(mid, x, par, work):
     return impl
 
 
-@overload(model_check, inline="always", prefer_literal=True)
+@overload(model_check, prefer_literal=True, jit_options=_FORCE)
 def _ov_check(mid, x, par):
     m = _literal(mid)
     if m is None:
@@ -255,7 +263,7 @@ def _ov_check(mid, x, par):
     return impl
 
 
-@overload(model_record, inline="always", prefer_literal=True)
+@overload(model_record, prefer_literal=True, jit_options=_FORCE)
 def _ov_record(mid, par, work, k, out_F, out_Fe):
     m = _literal(mid)
     if m is None:
@@ -268,7 +276,7 @@ def _ov_record(mid, par, work, k, out_F, out_Fe):
     return impl
 
 
-@overload(model_progress, inline="always", prefer_literal=True)
+@overload(model_progress, prefer_literal=True, jit_options=_FORCE)
 def _ov_progress(mid, par, t):
     m = _literal(mid)
     if m is None:
