@@ -25,10 +25,11 @@ from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_here
 SHORT_RUN = ("--duration", "0.01 s", "--transient", "0.005 s", "--steps-per-rev", "128")
 
 
-def tiny_study(tmp_path, speeds: int = 2):
-    """The paper case without damping, a study of two loads over ``speeds`` speeds."""
-    sweep = {"speeds": f"10000:12000:{speeds}", "duration": "0.01 s", "transient": "0.005 s",
-             "revolutions_min": 1}
+def tiny_study(tmp_path, speeds: int = 2, duration: float = 0.01):
+    """The paper case without damping, a study of two loads over ``speeds`` speeds, each
+    unit ``duration`` s of simulated time (half of it the transient)."""
+    sweep = {"speeds": f"10000:12000:{speeds}", "duration": f"{duration} s",
+             "transient": f"{duration / 2} s", "revolutions_min": 1}
     return write_paper_case(tmp_path / "tiny.toml", "tiny-cli-study",
                             keep=("bearing", "rotor", "loads", "speed", "unbalance"), sweep=sweep,
                             study={"grid": {"loads.fy": ["2 kN", "3 kN"]}, "batch": 1})
@@ -188,7 +189,9 @@ def test_study_text_plurals_and_units(tmp_path):
 def test_interrupted_study_says_what_it_kept(tmp_path):
     """Ctrl-C during a study on a local cluster: before, exit 130 and not a
     word; now one line with the units the store keeps, and they are there."""
-    case = tiny_study(tmp_path, speeds=100)  # 200 units, minutes of work on one worker
+    # 200 units of 0.2 s, minutes of work on one worker: with units of 0.01 s all 200 were
+    # done (in 4 s) before the first progress line after the start, and nothing to interrupt
+    case = tiny_study(tmp_path, speeds=100, duration=0.2)
     store = tmp_path / "st"
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
     proc = subprocess.Popen(

@@ -180,7 +180,8 @@ def test_parallel_branches_match_sequential(files, tmp_path):
 
 def test_interrupted_sweep_keeps_finished_points(tmp_path):
     """Ctrl-C during a sweep writes the finished points (long work never loses
-    what it already finished) and exits 130."""
+    what it already finished) and exits 130. (Points of 0.3 s: with 0.03 s the other 77
+    points could finish before the signal arrived.)"""
     import os
     import signal
     import subprocess
@@ -193,8 +194,8 @@ def test_interrupted_sweep_keeps_finished_points(tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
     proc = subprocess.Popen(
         [sys.executable, "-m", "rebdyn", "sweep", "wang-zhu-2019", "--speeds", "8000:12000:80",
-         "--direction", "up", "--set", 'sweep.duration="0.03 s"',
-         "--set", 'sweep.transient="0.02 s"', "--out", str(out)],
+         "--direction", "up", "--set", 'sweep.duration="0.3 s"',
+         "--set", 'sweep.transient="0.2 s"', "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
     )
     rows = 0
