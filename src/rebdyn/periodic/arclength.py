@@ -23,11 +23,21 @@ from dataclasses import field as dc_field
 import numpy as np
 
 from ..errors import ComputationError, InputError
-from .floquet import FOLD, NS, PD, classify_crossing, floquet, is_stable, test_functions
+from .floquet import (
+    FOLD,
+    NS,
+    PD,
+    STABLE_TOL,
+    classify_crossing,
+    floquet,
+    is_stable,
+    test_functions,
+)
 from .flow import flow, flow_states
 from .shooting import shoot
 
-__all__ = ["Point", "Bifurcation", "Branch", "continue_orbits", "switch_period_doubling"]
+__all__ = ["Point", "Bifurcation", "Branch", "continue_orbits", "switch_period_doubling", "detect",
+           "MERGE_POINTS", "MERGE_SPAN"]
 
 
 @dataclass
@@ -54,6 +64,7 @@ class Bifurcation:
     lam: float
     index: int  # the point after the crossing
     x0: np.ndarray
+    counts: tuple = (0, 0)  # multipliers outside the unit circle before and after
 
 
 @dataclass
@@ -68,6 +79,9 @@ class Branch:
     status: str = "range"
     steps: int = 0  # accepted continuation steps
     rejected: int = 0
+    #: per accepted step: the scaled step ``ds`` and the corrector iterations it took
+    step_sizes: list = dc_field(default_factory=list)
+    iterations: list = dc_field(default_factory=list)
 
 
 def _residual(make, x0, lam, order):
@@ -184,9 +198,10 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
         sx = sx_new
         t = _tangent(jac_scaled(M, hl), t / np.linalg.norm(t))
         br.steps += 1
-        pa = br.points[-1]
+        br.step_sizes.append(ds)
+        br.iterations.append(iters)
         add_point(lam, x, M)
-        _detect(br, pa, br.points[-1], len(br.points) - 1)
+        detect(br, len(br.points) - 1, sl)
         if iters <= 3:
             ds = min(ds * 1.5, ds_max)
         if lam < lo - 1e-12 * sl or lam > hi + 1e-12 * sl:
@@ -196,10 +211,40 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
     return br
 
 
-def _detect(br, pa, pb, index):
+#: two crossings of one kind that undo each other within this many points ...
+MERGE_POINTS = 4
+#: ... and within this fraction of the parameter range are one passage, not two
+MERGE_SPAN = 1e-3
+
+
+def _outside(mu):
+    return int(np.sum(np.abs(mu) > 1.0 + STABLE_TOL))
+
+
+def detect(br, index, span):
+    """Record the stability change between points ``index - 1`` and ``index`` of ``br``.
+
+    The kind and its parameter come from :func:`.floquet.classify_crossing` and the sign
+    change of its test function. Near a fold of the rotor the multiplier that leaves
+    through +1 does not move monotonically along the branch (the Hertz contact force
+    ``delta^(10/9)`` has a Jacobian ``~ delta^(1/9)``, steep near the contact's onset, and
+    the branch creeps back and forth in the parameter there), so ``det(M - I)`` can change
+    sign three times across one fold. A crossing that undoes the previous bifurcation (same
+    kind, the count of multipliers outside the circle back to what it was) within
+    :data:`MERGE_POINTS` points and :data:`MERGE_SPAN` of the range ``span`` cancels it:
+    the branch reports the net change, one fold per fold."""
+    pa, pb = br.points[index - 1], br.points[index]
     kind = classify_crossing(pa.multipliers, pb.multipliers)
     if kind is None:
         return
+    counts = (_outside(pa.multipliers), _outside(pb.multipliers))
+    if br.bifurcations:
+        last = br.bifurcations[-1]
+        if (last.kind == kind and last.counts == counts[::-1]
+                and index - last.index < MERGE_POINTS
+                and abs(pb.lam - last.lam) < MERGE_SPAN * span):
+            br.bifurcations.pop()
+            return
     ga = test_functions(pa.monodromy, pa.multipliers)
     gb = test_functions(pb.monodromy, pb.multipliers)
     k = {FOLD: 0, PD: 1, NS: 2}[kind]
@@ -207,7 +252,7 @@ def _detect(br, pa, pb, index):
     w = a / (a - b) if (a - b) != 0 and a * b <= 0 else 0.5
     lam = pa.lam + w * (pb.lam - pa.lam)
     x0 = pa.x0 + w * (pb.x0 - pa.x0)
-    br.bifurcations.append(Bifurcation(kind, float(lam), index, x0))
+    br.bifurcations.append(Bifurcation(kind, float(lam), index, x0, counts))
 
 
 def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
