@@ -51,6 +51,20 @@ def test_a_fold_crossed_three_times_is_one_fold():
     assert br.bifurcations[0].counts == (0, 1)
 
 
+# the same fold followed with smaller steps: the branch zigzags by < 1 rpm over 22 points
+# (88-110) and the multiplier crosses +1 five times
+FOLD_6650_FINE = [(6650.688, 0.96654), (6650.731, 1.00558), (6649.718, 1.01242),
+                  (6649.833, 0.95714), (6650.134, 0.99765), (6650.131, 1.00474),
+                  (6650.092, 1.00313), (6650.086, 0.99769), (6650.259, 0.97874),
+                  (6650.280, 1.00231), (6650.152, 1.03342), (6645.859, 1.14347)]
+
+
+def test_a_fold_crossed_five_times_is_one_fold():
+    br = _run([_point(lam, _real(m)) for lam, m in FOLD_6650_FINE], span=25000.0)
+    assert [b.kind for b in br.bifurcations] == [FOLD]
+    assert abs(br.bifurcations[0].lam - 6650.3) < 0.5
+
+
 def test_separate_crossings_are_kept():
     # a Neimark-Sacker pair leaving and re-entering the circle over two steps of 200 rpm
     # is a real unstable stretch (points 302-304 of the same branch): two bifurcations
@@ -58,10 +72,11 @@ def test_separate_crossings_are_kept():
            _point(9710.1, _rot(0.98, 1.0))]
     br = _run(pts, span=25000.0)
     assert [b.kind for b in br.bifurcations] == [NS, NS]
-    # two folds far apart (an S-shaped branch): both reported
-    pts = [_point(1.0 + 0.01 * k, _real(m)) for k, m in enumerate([0.9, 1.1, 1.1, 1.1, 1.1,
-                                                                   1.1, 0.9])]
-    assert [b.kind for b in _run(pts, span=1.0).bifurcations] == [FOLD, FOLD]
+    # two folds 26 rpm apart (6650 and 6624 rpm on the balanced rotor, range 25000 rpm):
+    # both reported
+    pts = [_point(lam, _real(m)) for lam, m in [(6649.0, 0.96), (6650.3, 1.05), (6640.0, 1.1),
+                                                (6624.5, 1.02), (6623.4, 0.93)]]
+    assert [b.kind for b in _run(pts, span=25000.0).bifurcations] == [FOLD, FOLD]
 
 
 @settings(max_examples=60, deadline=None)

@@ -124,11 +124,14 @@ def _tangent(A, prev):
 
 
 def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5, ds_max=0.1,
-                    max_points=400, tol=1e-8, max_iter=8, orbit=None):
+                    max_points=400, tol=1e-8, max_iter=8, orbit=None, heading=None,
+                    stop=None):
     """Follow the periodic orbits of ``make(lam)`` (a :class:`~.field.Field` factory) from
     ``lam0`` towards ``lam_end``; ``ds`` in units of ``|lam_end - lam0|`` (scaled
     arclength). Returns a :class:`Branch`; stops when ``lam`` leaves the range, after
-    ``max_points`` or when the step falls below ``ds_min`` (``status`` says which)."""
+    ``max_points`` or when the step falls below ``ds_min`` (``status`` says which).
+    ``heading`` (a vector ``(dx, dlam)``) orients the first step instead of towards
+    ``lam_end``; ``stop(x0, lam)`` true ends the branch after that point (``"joined"``)."""
     sl = abs(lam_end - lam0)
     if not sl > 0:
         raise ValueError("continuation: empty parameter range")
@@ -156,6 +159,8 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
     add_point(lam, x, M)
     prev = np.zeros(n + 1)
     prev[-1] = direction
+    if heading is not None:
+        prev = np.concatenate([np.asarray(heading[:n], float) / sx, [heading[n] / sl]])
     t = _tangent(jac_scaled(M, _h_lam(make, x, lam, order, dl)), prev)
     while len(br.points) < max_points:
         y = np.concatenate([x / sx, [lam / sl]])
@@ -189,32 +194,51 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
             if ds < ds_min:
                 br.status = "step"
                 return br
+        # how far the corrector moved off the predictor, per unit step: the branch's
+        # curvature at this step size (the secant predictor is insensitive to the
+        # fine ripple of the rotor's branch, docs/periodic.md)
+        q = float(np.linalg.norm(yc - yp)) / ds
+        if q > Q_REJECT and ds > 16.0 * ds_min:
+            # the branch bends too much over this step (or the corrector landed elsewhere
+            # on it): halve the step and try again from the same point
+            br.rejected += 1
+            ds *= 0.5
+            continue
+        xo, lamo = x, lam
         x, lam = yc[:n] * sx, yc[n] * sl
         r, M, _ = _residual(make, x, lam, order)
-        hl = _h_lam(make, x, lam, order, dl)
-        # rescale to the new orbit's amplitudes (the tangent follows the change of scale)
-        sx_new = _orbit_scale(make(lam), x, order)
-        t[:n] *= sx / sx_new
-        sx = sx_new
-        t = _tangent(jac_scaled(M, hl), t / np.linalg.norm(t))
+        # rescale to the new orbit's amplitudes; the next predictor is the secant
+        sx = _orbit_scale(make(lam), x, order)
+        sec = np.concatenate([(x - xo) / sx, [(lam - lamo) / sl]])
+        t = sec / np.linalg.norm(sec)
         br.steps += 1
         br.step_sizes.append(ds)
         br.iterations.append(iters)
         add_point(lam, x, M)
         detect(br, len(br.points) - 1, sl)
-        if iters <= 3:
+        if q > Q_SHRINK:
+            ds = max(0.5 * ds, ds_min)
+        elif iters <= 3 and q < Q_GROW:
             ds = min(ds * 1.5, ds_max)
         if lam < lo - 1e-12 * sl or lam > hi + 1e-12 * sl:
             br.status = "range"
+            return br
+        if stop is not None and stop(x, lam):
+            br.status = "joined"
             return br
     br.status = "points"
     return br
 
 
+#: step control on the corrector's distance from the predictor per unit step
+Q_REJECT = 0.5
+Q_SHRINK = 0.25
+Q_GROW = 0.1
+
 #: two crossings of one kind that undo each other within this many points ...
-MERGE_POINTS = 4
+MERGE_POINTS = 50
 #: ... and within this fraction of the parameter range are one passage, not two
-MERGE_SPAN = 1e-3
+MERGE_SPAN = 2e-4
 
 
 def _outside(mu):
@@ -255,30 +279,105 @@ def detect(br, index, span):
     br.bifurcations.append(Bifurcation(kind, float(lam), index, x0, counts))
 
 
-def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
-    """The period-2k branch born at period doubling ``bif`` of ``branch`` (order k):
-    from the orbits on both sides of the flip (a supercritical or a subcritical one),
-    step along the eigenvector of the multiplier nearest -1 by ``amplitude`` and 10 x
-    ``amplitude`` of the orbit's size and shoot with period ``2 k T``; then continue the
-    first orbit found that is not the period-k one towards ``lam_end``."""
-    order = 2 * branch.order
+def _period_doubled_start(make, pb, bif, k, eps):
+    """A period-2k orbit near the flip ``bif`` at a distance ``eps`` (scaled) along the
+    flip eigenvector ``v`` of the point ``pb`` past it: Newton on ``(x0, lam)`` for
+
+        phi_{2kT(lam)}(x0; lam) - x0 = 0,   w . (x0 - x_pd) / sx = eps,
+
+    ``w`` the scaled eigenvector made orthogonal to the period-k branch's direction
+    (there the period-k orbits have ``w . (x0 - x_pd) ~ 0``, so the solution is the
+    period-2k orbit, which leaves the flip along ``v``; Seydel 2010, Sec. 7.6)."""
+    mu, V = np.linalg.eig(pb.monodromy)
+    v = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
+    sx = _orbit_scale(make(pb.lam), pb.x0, k)
+    vs = v / sx
+    vs /= np.linalg.norm(vs)
+    bx = (pb.x0 - bif.x0) / sx  # the period-k branch's direction near the flip
+    w = vs - (vs @ bx) / max(bx @ bx, 1e-300) * bx if bx @ bx > 0 else vs
+    w /= np.linalg.norm(w)
+    x = bif.x0 + eps * sx * vs / (vs @ w)
+    lam = bif.lam
+    dl = 1e-7 * max(abs(lam), 1.0)
+    n = x.size
+    eye = np.eye(n)
+    for _ in range(30):
+        r, M, _ = _residual(make, x, lam, 2 * k)
+        if not np.all(np.isfinite(r)):
+            return None
+        hl = _h_lam(make, x, lam, 2 * k, dl)
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n] = (M - eye) * sx[None, :] / sx[:, None]
+        A[:n, n] = hl / sx
+        A[n, :n] = w
+        F = np.concatenate([r / sx, [w @ ((x - bif.x0) / sx) - eps]])
+        d = np.linalg.solve(A, -F)
+        x = x + d[:n] * sx
+        lam = lam + d[n]
+        if np.max(np.abs(d[:n])) < 1e-9 and abs(d[n]) < 1e-9 * max(abs(lam), 1.0):
+            return x, lam
+    return None
+
+
+def _switch_candidates(make, branch, bif, k, amplitude):
+    """Guesses ``(x0, lam)`` of a period-2k orbit near the flip ``bif``: the constrained
+    Newton of :func:`_period_doubled_start`, then (for a flip where the period-2k orbit is
+    already far from the period-k one at the points on both sides) a step along the flip
+    eigenvector of those points by ``amplitude`` and 10 x ``amplitude``."""
+    pb = branch.points[bif.index]
+    for amp in (amplitude, 5 * amplitude):
+        for sgn in (1.0, -1.0):
+            try:
+                got = _period_doubled_start(make, pb, bif, k, sgn * amp)
+            except (ComputationError, InputError, np.linalg.LinAlgError):
+                got = None
+            if got is not None:
+                yield got
     for idx in (bif.index, bif.index - 1):
-        pb = branch.points[idx]
-        mu, V = np.linalg.eig(pb.monodromy)
+        p = branch.points[idx]
+        mu, V = np.linalg.eig(p.monodromy)
         v = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
-        sx = _orbit_scale(make(pb.lam), pb.x0, branch.order)
-        v = v / np.max(np.abs(v) / sx)
-        fld = make(pb.lam)
+        v = v / np.max(np.abs(v) / _orbit_scale(make(p.lam), p.x0, k))
         for amp in (amplitude, 10 * amplitude):
             for sgn in (1.0, -1.0):
-                try:
-                    orb = shoot(fld, pb.x0 + sgn * amp * v, order=order)
-                except (ComputationError, np.linalg.LinAlgError):
-                    continue
-                xh, _ = flow(fld, orb.x0, 0.0, branch.order * fld.period,
-                             branch.order * fld.steps, want_phi=False)
-                if np.max(np.abs(xh - orb.x0) / sx) > 1e-4:  # not the period-k orbit
-                    return continue_orbits(make, pb.lam, lam_end, orb.x0, order=order,
-                                           orbit=orb, **kw)
+                yield p.x0 + sgn * amp * v, p.lam
+
+
+def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
+    """The period-2k branch born at period doubling ``bif`` of ``branch`` (order k).
+
+    A first period-2k orbit is found at a small distance from the flip along its
+    eigenvector with the parameter free (:func:`_period_doubled_start`, both signs,
+    distances ``amplitude`` and 5 x ``amplitude`` of the orbit's size): it lies on the
+    side where the period-2k branch exists (past the flip for a supercritical one,
+    before it for a subcritical one). The branch is continued from there away from the
+    flip, and ends (``status`` ``"joined"``) where it merges into a period-k orbit again
+    (the flip at the other end of a period-doubling bubble), in the range or at
+    ``lam_end``."""
+    k = branch.order
+    order = 2 * k
+    pb = branch.points[bif.index]
+    lo, hi = sorted((branch.points[0].lam, lam_end))
+    sx = _orbit_scale(make(pb.lam), pb.x0, k)
+
+    def period_k(x, lam):
+        fld = make(lam)
+        xh, _ = flow(fld, x, 0.0, k * fld.period, k * fld.steps, want_phi=False)
+        return np.max(np.abs(xh - x) / sx) < 1e-5
+
+    for x, lam in _switch_candidates(make, branch, bif, k, amplitude):
+        if not (lo <= lam <= hi) or period_k(x, lam):
+            continue
+        try:
+            orb = shoot(make(lam), x, order=order)
+        except (ComputationError, np.linalg.LinAlgError):
+            continue
+        if period_k(orb.x0, lam):
+            continue
+        heading = np.concatenate([orb.x0 - bif.x0, [lam - bif.lam]])
+        end = hi if lam >= bif.lam else lo
+        if end != lam:
+            return continue_orbits(make, lam, end, orb.x0, order=order, orbit=orb,
+                                   heading=heading, stop=period_k, **kw)
     raise ComputationError(f"branch switching: no period-{order} orbit found near the "
                            f"period doubling at {bif.lam:.6g}")
