@@ -33,3 +33,26 @@ def test_spectral_radius_is_the_growth_of_perturbations():
                   want_phi=False)
     growth = (np.linalg.norm(xb2[:2] - xa2[:2]) / np.linalg.norm(xb[:2] - xa[:2])) ** 0.1
     assert growth == pytest.approx(rho, rel=0.02)
+
+
+def test_the_map_through_the_study_engine_is_the_plain_loop_and_resumes(tmp_path):
+    """A study with ``analysis = "ltp"``: one unit per (load, speed); the same spectral radii
+    as :func:`ltp_map`, the unstable point above (18000 rpm, 1.5 kN) unstable, and a second
+    run on the store computes nothing."""
+    from rebdyn.cases import read_case
+    from rebdyn.study import run_study
+
+    case, _ = read_case("wang-zhu-2019", [
+        'model.reading="equilibrium"', 'unbalance.eccentricity="0 um"',
+        'sweep.speeds="18000:20000:2"',
+        'study.grid={"loads.fy" = ["1.5 kN", "4 kN"]}', 'study.analysis="ltp"'])
+    res = run_study(case, tmp_path / "ltp", workers=0)
+    assert res.computed == 4 and not res.failed_units
+    ds = res.dataset
+    ref = ltp_map("wang-zhu-2019", "speed", [18000.0, 20000.0], "load", [1500.0, 4000.0])
+    got = ds.spectral_radius.transpose("speed", "point").values
+    assert np.allclose(got, ref.spectral_radius.values, rtol=1e-12, atol=0)
+    assert float(ds.spectral_radius.isel(point=0, speed=0)) > 1.2
+    assert str(ds.kind.isel(point=0, speed=0).values) != "stable"
+    again = run_study(case, tmp_path / "ltp", workers=0)
+    assert again.computed == 0 and again.skipped == 4

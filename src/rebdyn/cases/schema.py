@@ -321,6 +321,9 @@ class StudySection(_Section):
     batch: Literal["auto"] | int = "auto"
     #: reruns of a task that raised an unexpected error (a worker lost is rerun anyway)
     retries: int = Field(1, ge=0, le=10)
+    #: "ltp": each (point, speed) is the Floquet stability of the linearisation about the
+    #: static equilibrium path (docs/periodic.md) instead of a response
+    analysis: Literal["response", "ltp"] = "response"
 
     @model_validator(mode="after")
     def _layout(self):
@@ -339,6 +342,9 @@ class StudySection(_Section):
                                      f"must set the same keys as the first, {sorted(keys)}")
         if isinstance(self.batch, int) and self.batch < 1:
             raise InputError(f"study.batch = {self.batch!r} is invalid: it must be >= 1 or 'auto'")
+        if self.analysis == "ltp" and self.sweep != "none":
+            raise InputError("study.analysis = 'ltp' is invalid with sweep = 'speed': a stability "
+                             "map point is one (point, speed), not a branch")
         return self
 
     def keys(self) -> list[str]:

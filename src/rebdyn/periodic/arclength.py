@@ -162,6 +162,7 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
     if heading is not None:
         prev = np.concatenate([np.asarray(heading[:n], float) / sx, [heading[n] / sl]])
     t = _tangent(jac_scaled(M, _h_lam(make, x, lam, order, dl)), prev)
+    q_rejected = np.inf
     while len(br.points) < max_points:
         y = np.concatenate([x / sx, [lam / sl]])
         ok = False
@@ -198,12 +199,16 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
         # curvature at this step size (the secant predictor is insensitive to the
         # fine ripple of the rotor's branch, docs/periodic.md)
         q = float(np.linalg.norm(yc - yp)) / ds
-        if q > Q_REJECT and ds > 16.0 * ds_min:
+        if q > Q_REJECT and ds > 16.0 * ds_min and not q > 0.7 * q_rejected:
             # the branch bends too much over this step (or the corrector landed elsewhere
-            # on it): halve the step and try again from the same point
+            # on it): halve the step and try again from the same point. When halving does
+            # not reduce q, the predictor's direction is off, not the step (a corner of the
+            # branch at this resolution): the point is accepted rather than halving on
+            q_rejected = q
             br.rejected += 1
             ds *= 0.5
             continue
+        q_rejected = np.inf
         xo, lamo = x, lam
         x, lam = yc[:n] * sx, yc[n] * sl
         r, M, _ = _residual(make, x, lam, order)
@@ -218,7 +223,7 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
         detect(br, len(br.points) - 1, sl)
         if q > Q_SHRINK:
             ds = max(0.5 * ds, ds_min)
-        elif iters <= 3 and q < Q_GROW:
+        elif iters <= 4 and q < Q_GROW:
             ds = min(ds * 1.5, ds_max)
         if lam < lo - 1e-12 * sl or lam > hi + 1e-12 * sl:
             br.status = "range"

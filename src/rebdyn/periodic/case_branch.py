@@ -181,6 +181,7 @@ def branch_dataset(problem, branches) -> xr.Dataset:
     mu = np.array([r[2].multipliers for r in rows])
     f = problem.factor
     bifs = [(k, b) for k, br in enumerate(branches) for b in br.bifurcations]
+    offset = np.cumsum([0] + [len(br.points) for br in branches])
     ds = xr.Dataset(
         {
             "branch": ("point", np.array([r[0] for r in rows])),
@@ -197,6 +198,9 @@ def branch_dataset(problem, branches) -> xr.Dataset:
             "bifurcation_parameter": ("bifurcation", np.array([b.lam * f for _, b in bifs]),
                                       {"units": problem.si_unit}),
             "bifurcation_branch": ("bifurcation", np.array([k for k, _ in bifs], dtype=int)),
+            # the point after the crossing (an index on ``point``)
+            "bifurcation_point": ("bifurcation", np.array([offset[k] + b.index for k, b in bifs],
+                                                          dtype=int)),
         },
         coords={"parameter": ("point", np.array([r[2].lam * f for r in rows]),
                               {"units": problem.si_unit, "case_key": problem.key})},

@@ -39,7 +39,11 @@ def plot_branches(ds, path, sweep=None, scale=1.0, unit=""):
         sel = ds.bifurcation_kind.values == kind
         if np.any(sel):
             p = ds.bifurcation_parameter.values[sel] * scale
-            y = np.interp(p, *_sorted(lam, pp))
+            if "bifurcation_point" in ds:  # on its own branch (a folded branch is multivalued)
+                i = ds.bifurcation_point.values[sel]
+                y = 0.5 * (pp[i - 1] + pp[i])
+            else:
+                y = np.interp(p, *_sorted(lam, pp))
             ax.plot(p, y, m, color=c, ms=6, ls="none", label=kind)
     if sweep is not None:
         for d, m in (("up", "^"), ("down", "v")):

@@ -240,7 +240,9 @@ def _task_specs(plan: StudyPlan, todo, groups) -> list[dict]:
     """One task a range of :func:`~rebdyn.study.planner.task_groups`."""
     units = [{"id": u.id, "overrides": list(u.overrides), "speeds": list(u.speeds),
               "direction": u.direction} for u in todo]
+    analysis = plan.case.study.analysis if plan.case.study is not None else "response"
     return [{"hash": plan.hash, "case": plan.case_data, "mode": plan.mode,
+             "analysis": analysis,
              "base": str(plan.base) if plan.base else "", "units": units[i:j]}
             for i, j in groups]
 

@@ -33,18 +33,19 @@ from ..atomic import OutputError, atomic_path, atomic_write_text
 from ..errors import InputError
 from ..io import save_dataset
 from .planner import STORE_FORMAT, StudyPlan
-from .worker import VARIABLES
+from .worker import EXTRA, VARIABLES
 
 __all__ = ["StudyStore"]
 
 _UNITS = {"pp_uy": "m", "pp_ux": "m", "mean_uy": "m", "rms_uy": "m", "fs": "Hz", "fb": "Hz",
-          "omega": "rad/s"}
+          "omega": "rad/s", "spectral_radius": "1"}
 _LONG = {"pp_uy": "peak-to-peak uy", "pp_ux": "peak-to-peak ux", "mean_uy": "mean uy",
          "rms_uy": "rms of uy about its mean", "fs": "shaft frequency",
          "fb": "roller-pass frequency", "omega": "shaft speed of the point",
          "kind": "class of the steady response", "error": "error of a failed point",
          "status": "status of the unit of work (ok, partial, failed)",
-         "unit_error": "error of the unit of work"}
+         "unit_error": "error of the unit of work",
+         "spectral_radius": "largest |Floquet multiplier| of the linearisation"}
 
 
 _PART_KEYS = ("unit", "status", "unit_error", "speed", "kind", "error", *VARIABLES)
@@ -193,6 +194,10 @@ class StudyStore:
         nan = float("nan")
         data = {v: np.array([pad(r[v], nan) for r in results], dtype=float)
                 for v in (*VARIABLES, "speed")}
+        for v in EXTRA:  # a stability map's variables (failed units: NaN)
+            if any(v in r for r in results):
+                data[v] = np.array([pad(r.get(v, [nan] * len(r["speed"])), nan)
+                                    for r in results], dtype=float)
         for v in ("kind", "error"):
             data[v] = np.array([pad(r[v], "") for r in results], dtype=str)
         data["status"] = np.array([r["status"] for r in results], dtype=str)
@@ -230,7 +235,9 @@ class StudyStore:
         else:
             shape, ushape = (P, S), (P, S)
             dims, udims = ("point", "speed"), ("point", "speed")
-        arr = {v: np.full(shape, np.nan) for v in (*VARIABLES, "omega")}
+        study = plan.case.study
+        extra = EXTRA if study is not None and study.analysis == "ltp" else ()
+        arr = {v: np.full(shape, np.nan) for v in (*VARIABLES, *extra, "omega")}
         txt = {v: np.full(shape, "", dtype=object) for v in ("kind", "error")}
         txt["kind"][...] = "missing"
         ust = np.full(ushape, "missing", dtype=object)
@@ -262,13 +269,16 @@ class StudyStore:
                         return a[i, 0]
                 for v in VARIABLES:
                     arr[v][at] = take(ds[v])
+                for v in extra:
+                    if v in ds:
+                        arr[v][at] = take(ds[v])
                 arr["omega"][at] = take(ds["speed"])
                 for v in ("kind", "error"):
                     txt[v][at] = take(ds[v].astype(object))
                 ust[uat] = str(ds["status"][i])
                 uerr[uat] = str(ds["unit_error"][i])
         data = {}
-        for v in (*VARIABLES, "omega"):
+        for v in (*VARIABLES, *extra, "omega"):
             data[v] = (dims, arr[v], {"units": _UNITS[v], "long_name": _LONG[v]})
         for v in ("kind", "error"):
             data[v] = (dims, txt[v], {"long_name": _LONG[v]})

@@ -21,7 +21,7 @@ import time
 from collections import OrderedDict
 from functools import partial
 
-__all__ = ["run_task", "THREAD_ENV", "pin_threads", "BATCH_POINTS"]
+__all__ = ["run_task", "THREAD_ENV", "pin_threads", "BATCH_POINTS", "EXTRA"]
 
 #: environment of worker processes: one compiled thread each, so N worker
 #: processes on N cores do not oversubscribe them
@@ -105,10 +105,33 @@ def _row(summaries: list[dict]) -> dict:
     return out
 
 
+#: variables only some studies have (``analysis = "ltp"``: the stability map)
+EXTRA = ("spectral_radius",)
+
+
+def _ltp_unit(task: dict, unit: dict) -> dict:
+    """One point of a stability map: the spectral radius of the monodromy of the
+    linearisation at this (point, speed) (:func:`rebdyn.periodic.ltp_map.ltp_system`)."""
+    from ..continuation import _frequencies, point_system
+    from ..periodic.ltp_map import ltp_system
+
+    ctx, _ = _context(task, tuple(unit["overrides"]))
+    omega = float(unit["speeds"][0])
+    system = point_system(ctx, omega)
+    rho, kind = ltp_system(system, where="study point " + json.dumps(unit["overrides"]))
+    fs, fb = _frequencies(system, omega)
+    row = {name: [float("nan")] for name in VARIABLES}
+    row.update(fs=[fs], fb=[fb], speed=[omega], kind=[kind], error=[""],
+               spectral_radius=[rho])
+    return {"id": unit["id"], "status": "ok", "unit_error": "", **row}
+
+
 def _run_unit(task: dict, unit: dict) -> dict:
     from ..analysis.sweep import run_branch
     from ..continuation import sweep_point
 
+    if task.get("analysis") == "ltp":
+        return _ltp_unit(task, unit)
     ctx, _ = _context(task, tuple(unit["overrides"]))
     if unit["direction"]:
         branch = run_branch(unit["speeds"], partial(sweep_point, ctx), None, unit["direction"])
@@ -208,7 +231,7 @@ def run_task(task: dict) -> list[dict]:
     pin_threads()
     points = [u for u in task["units"] if not u["direction"]]
     batched = {}
-    if BATCH_POINTS and len(points) > 1:
+    if BATCH_POINTS and len(points) > 1 and task.get("analysis", "response") == "response":
         batched = {id(u): r for u, r in zip(points, _run_points(task, points), strict=True)}
     out = []
     for unit in task["units"]:
