@@ -125,18 +125,20 @@ def _tangent(A, prev):
 
 def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5, ds_max=0.1,
                     max_points=400, tol=1e-8, max_iter=8, orbit=None, heading=None,
-                    stop=None):
+                    stop=None, bounds=None):
     """Follow the periodic orbits of ``make(lam)`` (a :class:`~.field.Field` factory) from
     ``lam0`` towards ``lam_end``; ``ds`` in units of ``|lam_end - lam0|`` (scaled
     arclength). Returns a :class:`Branch`; stops when ``lam`` leaves the range, after
     ``max_points`` or when the step falls below ``ds_min`` (``status`` says which).
     ``heading`` (a vector ``(dx, dlam)``) orients the first step instead of towards
-    ``lam_end``; ``stop(x0, lam)`` true ends the branch after that point (``"joined"``)."""
+    ``lam_end``; ``stop(x0, lam)`` true ends the branch after that point (``"joined"``);
+    ``bounds`` ``(lo, hi)``: the range the branch may cover, instead of
+    ``[lam0, lam_end]``."""
     sl = abs(lam_end - lam0)
     if not sl > 0:
         raise ValueError("continuation: empty parameter range")
     direction = 1.0 if lam_end > lam0 else -1.0
-    lo, hi = min(lam0, lam_end), max(lam0, lam_end)
+    lo, hi = (min(lam0, lam_end), max(lam0, lam_end)) if bounds is None else bounds
     if orbit is None:
         orbit = shoot(make(lam0), x_guess, order=order)
     x = orbit.x0.copy()
@@ -383,6 +385,6 @@ def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
         end = hi if lam >= bif.lam else lo
         if end != lam:
             return continue_orbits(make, lam, end, orb.x0, order=order, orbit=orb,
-                                   heading=heading, stop=period_k, **kw)
+                                   heading=heading, stop=period_k, bounds=(lo, hi), **kw)
     raise ComputationError(f"branch switching: no period-{order} orbit found near the "
                            f"period doubling at {bif.lam:.6g}")
