@@ -12,7 +12,8 @@ def reproduce_cmd(
     out: str = typer.Option("reproduction", help="Folder for figures, data and REPORT.md."),
     quick: bool = typer.Option(False, "--quick", help="Coarser settings, under two minutes."),
     only: list[str] = typer.Option(
-        None, "--only", help="Run only these steps: fig03, fig05_06, figs08_11, step_study, fig07."
+        None, "--only",
+        help="Run only these steps: fig03, fig05_06, figs08_11, step_study, fig07, ltp_map."
     ),
     workers: int = typer.Option(None, help="Processes for the sweep branches (default: cores)."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors."),

@@ -17,7 +17,7 @@ from .settings import FULL, MODELS, QUICK, Settings
 __all__ = ["reproduce", "FULL", "QUICK", "Settings", "MODELS", "STEPS"]
 
 #: The steps of the reproduction, in order.
-STEPS = ("fig03", "fig05_06", "figs08_11", "step_study", "fig07")
+STEPS = ("fig03", "fig05_06", "figs08_11", "step_study", "fig07", "ltp_map")
 
 
 def reproduce(out, settings: Settings = FULL, only=None, progress=print, bands: int = 0,
@@ -34,12 +34,13 @@ def reproduce(out, settings: Settings = FULL, only=None, progress=print, bands: 
     """
     from .fig07 import fig07
     from .figures import fig03, fig05_06, figs_08_to_11, step_study
+    from .ltp import ltp_step
     from .report import write_report
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     funcs = {"fig03": fig03, "fig05_06": fig05_06, "figs08_11": figs_08_to_11,
-             "step_study": step_study, "fig07": fig07}
+             "step_study": step_study, "fig07": fig07, "ltp_map": ltp_step}
     measured: dict = {}
     timing: dict = {}
     t_all = time.perf_counter()

@@ -139,6 +139,28 @@ def _fig05(m):
     return "\n".join(lines)
 
 
+def _ltp(d):
+    """Where the linearisation of the ``equilibrium`` reading is parametrically unstable."""
+    sp, ld = d["speeds_rpm"], d["loads_kN"]
+    rows = [[f"{f} kN"] + [f"{r:.2f}" + ("" if r <= 1 + 1e-6 else " ✗") for r in row]
+            for f, row in zip(ld, d["spectral_radius"], strict=True)]
+    bad = d["unstable"]
+    at = [(w, r) for w, r in zip(sp, d["at_3kN"], strict=True)]
+    return "\n".join([
+        "### Where the equilibrium reading is parametrically unstable", "",
+        "![LTP map](ltp_map.png)", "",
+        "The `wang-zhu (equilibrium)` model is linear in u with coefficients periodic in the "
+        "cage angle, so its response is bounded exactly where every Floquet multiplier of "
+        "its homogeneous part over one roller-pass period lies inside the unit circle "
+        "(docs/periodic.md). Largest |multiplier| on a coarse grid "
+        f"({len(sp)} speeds × {len(ld)} loads, ε = 0, run as a study with "
+        f"`analysis = \"ltp\"`, {d['seconds']:.0f} s; ✗ unstable):", "",
+        _table(["Wy \\ rpm"] + [str(w) for w in sp], rows), "",
+        f"{len(bad)} of {d['points']} grid points are unstable"
+        + (f" ({', '.join(sorted({k for *_, k in bad}))} multipliers)" if bad else "") + ". "
+        "At Wy = 3 kN: " + ", ".join(f"{w} rpm {r:.2f}" for w, r in at) + ".", ""])
+
+
 def _fig06(m):
     d = m["fig06"]
     names = ["fs", "fb-fs", "fb", "fb+fs", "2fb-fs", "2fb", "2fb+fs"]
@@ -379,8 +401,10 @@ def write_report(measured: dict, settings: Settings, timing: dict, bands=None) -
         "Timing on this machine: " + ", ".join(f"{k} {v:.0f} s" for k, v in timing.items())
         + ".", "",
     ]
-    body = [_fig03(measured), bt("fig03", "Fig. 3"), _fig05(measured), bt("fig05", "Fig. 5"),
-            _fig06(measured), bt("fig06", "Fig. 6")]
+    body = [_fig03(measured), bt("fig03", "Fig. 3"), _fig05(measured), bt("fig05", "Fig. 5")]
+    if "ltp_map" in measured:
+        body.append(_ltp(measured["ltp_map"]))
+    body += [_fig06(measured), bt("fig06", "Fig. 6")]
     if "step_study" in measured:
         body.append(_step_study(measured))
     if "fig07" in measured:
