@@ -17,7 +17,7 @@ import numpy as np
 __all__ = ["sweep_jumps", "jumps_and_bifurcations"]
 
 
-def sweep_jumps(sweep, rel=0.25, floor=0.2e-6):
+def sweep_jumps(sweep, rel=0.33, floor=0.5e-6):
     """``[(direction, speed_before, speed_after, pp_before, pp_after)]`` (rad/s, m), in the
     order each direction passes them."""
     out = []
