@@ -56,3 +56,17 @@ def test_the_map_through_the_study_engine_is_the_plain_loop_and_resumes(tmp_path
     assert str(ds.kind.isel(point=0, speed=0).values) != "stable"
     again = run_study(case, tmp_path / "ltp", workers=0)
     assert again.computed == 0 and again.skipped == 4
+
+
+def test_the_report_section_marks_the_unstable_points():
+    from rebdyn.reproduce.report import _ltp
+
+    d = {"speeds_rpm": [5000, 10000], "loads_kN": [1, 3],
+         "spectral_radius": [[0.95, 1.4], [0.97, 0.99]], "kind": [["stable", "flip"],
+                                                              ["stable", "stable"]],
+         "unstable": [(10000, 1, 1.4, "flip")], "at_3kN": [0.97, 0.99], "points": 4,
+         "seconds": 3.0}
+    text = _ltp(d)
+    assert "| 1 kN | 0.95 | 1.40 ✗ |" in text and "| 3 kN | 0.97 | 0.99 |" in text
+    assert "1 of 4 grid points are unstable (flip multipliers)" in text
+    assert "ltp_map.png" in text
