@@ -58,7 +58,8 @@ def continue_cmd(
     import sys
 
     for k, br in enumerate(branches):
-        if br.status != "range":
+        if br.status not in ("range", "joined"):  # joined: a period-2k branch ended on a
+            # period-k orbit (the other end of a period-doubling bubble)
             why = "--max-points reached" if br.status == "points" else "step size too small"
             last = br.points[-1].lam
             print(f"rebdyn: warning: branch {k} stopped at {last:.6g} {unit} before the end of "
