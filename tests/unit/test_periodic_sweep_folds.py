@@ -20,10 +20,10 @@ SETTLE = ['sweep.duration="0.2 s"', 'sweep.transient="0.15 s"']
 @pytest.fixture(scope="module")
 def branch_and_sweep():
     problem = CaseProblem("balanced-rotor", "speed")
-    brs = case_branches(problem, 10950.0, 11150.0, switch=False, transient_periods=400,
+    brs = case_branches(problem, 10900.0, 11150.0, switch=False, transient_periods=2000,
                         ds=0.02, ds_max=0.25, max_points=200)
     assert brs[0].status == "range"
-    sweep = speed_sweep("balanced-rotor", "10950:11150:9", "both", overrides=SETTLE)
+    sweep = speed_sweep("balanced-rotor", "10900:11150:11", "both", overrides=SETTLE)
     return branch_dataset(problem, brs), sweep
 
 
