@@ -29,28 +29,37 @@ def branch_and_sweep():
 
 def test_each_sweep_jump_sits_at_a_fold(branch_and_sweep):
     br, sweep = branch_and_sweep
-    folds = br.bifurcation_parameter.values[br.bifurcation_kind.values == "fold"] / RPM
-    # the branch has the two folds of the hysteresis (a lower branch ending at ~11098 rpm,
-    # an upper one at ~11031 rpm)
+    kinds = br.bifurcation_kind.values
+    folds = br.bifurcation_parameter.values[kinds == "fold"] / RPM
+    # the branch has the two folds of the hysteresis: the lower branch ends at ~11098 rpm,
+    # the upper one at ~11032 rpm
     assert len(folds) == 2 and 11000 < folds.min() < 11060 < folds.max() < 11130
+    # down: the sweep's one jump (p-p uy by > 33 %) has the lower fold inside its interval
     rows = jumps_and_bifurcations(br, sweep)
-    dirs = sorted(r["direction"] for r in rows)
-    assert dirs == ["down", "up"], sweep_jumps(sweep)
-    for r in rows:
-        at, dist = r["fold"]
-        assert dist == 0.0, r  # the fold lies inside the jump's grid interval (25 rpm)
-    up = next(r for r in rows if r["direction"] == "up")
-    down = next(r for r in rows if r["direction"] == "down")
-    # up: the lower branch ends at the upper fold; down: the upper branch at the lower one
-    assert up["fold"][0] == pytest.approx(folds.max()) and up["pp"][1] > up["pp"][0]
-    assert down["fold"][0] == pytest.approx(folds.min()) and down["pp"][1] < down["pp"][0]
+    assert [r["direction"] for r in rows] == ["down"], sweep_jumps(sweep)
+    assert rows[0]["fold"] == (pytest.approx(folds.min() * RPM), 0.0)
+    assert rows[0]["pp"][1] < rows[0]["pp"][0]
+    # up: the two responses are close in p-p at the upper fold (6.2 and 6.5 um), so the
+    # jump is located as where the sweep leaves the lower stable branch: it follows it
+    # (3 %) up to the last grid speed before the fold and not after it
+    first = int(br.bifurcation_point.values[kinds == "fold"][0])
+    lam, pp = br.parameter.values[:first], br.pp_uy.values[:first]
+    up = sweep.sel(direction="up")
+    w, y = up.speed.values, up.pp_uy.values
+    on = np.array([wk <= lam.max() and abs(yk / np.interp(wk, lam, pp) - 1) < 0.03
+                   for wk, yk in zip(w, y, strict=True)])
+    k = int(np.nonzero(on)[0].max())
+    # (the first point starts from the static state and has not settled in the sweep's
+    # 0.15 s transient: 4.0 um against 3.2 um)
+    assert on[1:k + 1].all() and not on[k + 1:].any()
+    assert w[k] < folds.max() * RPM <= w[k + 1]
 
 
 def test_the_sweep_lies_on_the_stable_branch_away_from_the_jumps(branch_and_sweep):
-    """Below the hysteresis the up sweep's p-p uy is the stable orbit's (the same model and
-    RK4 steps: within 2 %)."""
+    """Below the hysteresis the down sweep's p-p uy (its last point, settled from the
+    previous one) is the stable orbit's (the same model and RK4 steps: within 2 %)."""
     br, sweep = branch_and_sweep
-    s = sweep.sel(direction="up")
+    s = sweep.sel(direction="down")
     w = float(s.speed.values[0])
     lam = br.parameter.values
     stable = br.stable.values
