@@ -21,7 +21,7 @@ def continue_cmd(
     switch: bool = typer.Option(True, help="Follow the period-2 branch of each period "
                                 "doubling."),
     ds_max: float = typer.Option(0.25, help="Largest step, a fraction of the range."),
-    max_points: int = typer.Option(400, help="Most orbits per branch."),
+    max_points: int = typer.Option(1000, help="Most orbits per branch."),
     json_out: bool = typer.Option(False, "--json", help="Print points and bifurcations (SI)."),
 ) -> None:
     """Follow a case's periodic orbits over a parameter: stability and bifurcations.
