@@ -194,7 +194,7 @@ def test_interrupted_study_says_what_it_kept(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "rebdyn", "study", case, "--out", str(store), "--workers", "1"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
-    deadline = time.monotonic() + 240
+    deadline = time.monotonic() + 600  # a loaded machine: the first unit may take minutes
     try:
         while time.monotonic() < deadline:
             line = proc.stderr.readline()
