@@ -14,6 +14,15 @@ __all__ = ["ltp_step", "SPEEDS_RPM", "LOADS_KN"]
 #: the coarse grid of the report: 11 speeds x 5 loads (55 monodromies)
 SPEEDS_RPM = (5000, 7500, 10000, 12500, 15000, 17500, 20000, 22500, 25000, 27500, 30000)
 LOADS_KN = (1, 2, 3, 4, 5)
+#: the grid of ``--quick`` (a check that the step runs, 9 monodromies)
+QUICK_SPEEDS_RPM = (5000, 17500, 30000)
+QUICK_LOADS_KN = (1, 3, 5)
+
+
+def _grid(settings) -> tuple[tuple, tuple]:
+    if getattr(settings, "name", "") == "quick":
+        return QUICK_SPEEDS_RPM, QUICK_LOADS_KN
+    return SPEEDS_RPM, LOADS_KN
 
 
 def ltp_step(folder, settings) -> dict:
@@ -24,8 +33,9 @@ def ltp_step(folder, settings) -> dict:
 
     folder = Path(folder)
     t0 = time.perf_counter()
-    speeds = ", ".join(f'"{w} rpm"' for w in SPEEDS_RPM)
-    loads = ", ".join(f'"{f} kN"' for f in LOADS_KN)
+    grid_speeds, grid_loads = _grid(settings)
+    speeds = ", ".join(f'"{w} rpm"' for w in grid_speeds)
+    loads = ", ".join(f'"{f} kN"' for f in grid_loads)
     case, _ = read_case("wang-zhu-2019", [
         'model.force="wang-zhu"', 'model.reading="equilibrium"',
         'unbalance.eccentricity="0 um"', f"sweep.speeds=[{speeds}]",
@@ -34,18 +44,18 @@ def ltp_step(folder, settings) -> dict:
     ds = res.dataset
     rho = ds.spectral_radius.values  # (point = load, speed)
     kind = ds.kind.values.astype(str)
-    _figure(folder / "ltp_map.png", rho)
-    unstable = [(SPEEDS_RPM[j], LOADS_KN[i], float(rho[i, j]), kind[i, j])
-                for i in range(len(LOADS_KN)) for j in range(len(SPEEDS_RPM))
+    _figure(folder / "ltp_map.png", rho, grid_speeds, grid_loads)
+    unstable = [(grid_speeds[j], grid_loads[i], float(rho[i, j]), kind[i, j])
+                for i in range(len(grid_loads)) for j in range(len(grid_speeds))
                 if rho[i, j] > 1 + 1e-6]
-    i3 = LOADS_KN.index(3)
-    return {"speeds_rpm": list(SPEEDS_RPM), "loads_kN": list(LOADS_KN),
+    i3 = grid_loads.index(3)
+    return {"speeds_rpm": list(grid_speeds), "loads_kN": list(grid_loads),
             "spectral_radius": rho.tolist(), "kind": kind.tolist(), "unstable": unstable,
             "at_3kN": [float(r) for r in rho[i3]], "points": int(rho.size),
             "seconds": time.perf_counter() - t0}
 
 
-def _figure(path, rho):
+def _figure(path, rho, speeds, loads):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -54,9 +64,9 @@ def _figure(path, rho):
     from ..plotting.bearing import save_figure
 
     fig, ax = plt.subplots(figsize=(7, 3.6))
-    im = ax.pcolormesh(np.asarray(SPEEDS_RPM), np.asarray(LOADS_KN), rho, shading="nearest",
+    im = ax.pcolormesh(np.asarray(speeds), np.asarray(loads), rho, shading="nearest",
                        cmap="RdBu_r", vmin=0.0, vmax=max(2.0, float(np.nanmax(rho))))
-    ax.contour(np.asarray(SPEEDS_RPM), np.asarray(LOADS_KN), rho, levels=[1.0], colors="k")
+    ax.contour(np.asarray(speeds), np.asarray(loads), rho, levels=[1.0], colors="k")
     fig.colorbar(im, ax=ax, label="max |Floquet multiplier|")
     ax.set_xlabel("shaft speed (rpm)")
     ax.set_ylabel("Wy (kN)")
