@@ -66,11 +66,18 @@ def _figure(path, rho, speeds, loads):
     fig, ax = plt.subplots(figsize=(7, 3.6))
     im = ax.pcolormesh(np.asarray(speeds), np.asarray(loads), rho, shading="nearest",
                        cmap="RdBu_r", vmin=0.0, vmax=max(2.0, float(np.nanmax(rho))))
-    ax.contour(np.asarray(speeds), np.asarray(loads), rho, levels=[1.0], colors="k")
+    # a coarse grid: the unstable points are marked, no boundary is drawn between them
+    # (the tongues are narrower than the grid spacing; a contour would invent one)
+    bad_i, bad_j = np.nonzero(np.asarray(rho) > 1 + 1e-6)
+    ax.scatter(np.asarray(speeds)[bad_j], np.asarray(loads)[bad_i], marker="x", color="k",
+               s=28, label="unstable (|multiplier| > 1)")
+    if bad_i.size:
+        ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
     fig.colorbar(im, ax=ax, label="max |Floquet multiplier|")
     ax.set_xlabel("shaft speed (rpm)")
     ax.set_ylabel("Wy (kN)")
-    ax.set_title("wang-zhu (equilibrium) linearisation, NU306 ECJ, ε = 0: unstable where > 1",
+    ax.set_title("wang-zhu (equilibrium) linearisation, NU306 ECJ, ε = 0: the largest "
+                 "|Floquet multiplier| at each grid point",
                  fontsize=8)
     fig.tight_layout()
     save_figure(fig, path)
