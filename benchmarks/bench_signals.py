@@ -7,7 +7,8 @@ the step rule of docs/defects.md), a subset of ``SIGNALS`` records (default 16: 
 inner, ball, healthy x 4 seeds, 0.6 mm, 1797 rpm, 1 kN; ``REBDYN_BENCH_SIGNALS``
 changes it) of 1 s at 48 kHz, on a local cluster of two single-threaded workers,
 warmed up first (imports, Numba cache). The 1,000-record figures are **extrapolated**
-from it (time: 1000 / rate; size: 1000 x the size a record), and say so.
+from it (time: 1000 / rate; size: 1000 x the size a record), and say so; with
+``REBDYN_BENCH_SIGNALS=1000`` the 1,000 records are run and the figures are measured.
 
 Where the time of one outer-race record goes (in this process, warm): building the
 system (``plan_supports``: the static equilibrium), the compiled RK4 loop (kernel and
@@ -132,12 +133,23 @@ def run() -> list[dict]:
              "value": res.compute_seconds / max(n, 1), "unit": "s"},
             {"benchmark": "signals", "case": f"{tag}: store size a record", "value": per / 1e6,
              "unit": "MB"},
-            {"benchmark": "signals", "case": "1000 records at that rate (EXTRAPOLATED)",
-             "value": TARGET[0] / rate, "unit": "s", "target": TARGET[1],
-             "met": bool(TARGET[0] / rate <= TARGET[1])},
-            {"benchmark": "signals", "case": "store of 1000 records (EXTRAPOLATED)",
-             "value": TARGET[0] * per / 1e9, "unit": "GB"},
         ]
+        if n >= TARGET[0]:  # REBDYN_BENCH_SIGNALS=1000: the target run itself, measured
+            rows += [
+                {"benchmark": "signals", "case": f"{n} records, wall time (MEASURED)",
+                 "value": res.wall_seconds, "unit": "s", "target": TARGET[1],
+                 "met": bool(res.wall_seconds * TARGET[0] / n <= TARGET[1])},
+                {"benchmark": "signals", "case": f"store of {n} records (MEASURED)",
+                 "value": res.size_bytes / 1e9, "unit": "GB"},
+            ]
+        else:
+            rows += [
+                {"benchmark": "signals", "case": "1000 records at that rate (EXTRAPOLATED)",
+                 "value": TARGET[0] / rate, "unit": "s", "target": TARGET[1],
+                 "met": bool(TARGET[0] / rate <= TARGET[1])},
+                {"benchmark": "signals", "case": "store of 1000 records (EXTRAPOLATED)",
+                 "value": TARGET[0] * per / 1e9, "unit": "GB"},
+            ]
     return rows
 
 
