@@ -15,6 +15,8 @@ from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_json
     (["--parameter", "speed.foo", "--range", "1:2"], "unknown key 'speed.foo'"),
     (["--range", "5000:5000"], "is empty"),
     (["--range", "5000"], "--range '5000' is invalid"),
+    (["--range", "5000:6000", "--switch-at", "85x0"], "--switch-at '85x0' is invalid"),
+    (["--range", "5000:6000", "--switch-at", "8500", "--no-switch"], "with --no-switch"),
 ])
 def test_bad_input_is_one_line(args, fragment):
     assert_one_line_error(rebdyn("continue", "balanced-rotor", *args), fragment)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from rebdyn.periodic.case_branch import CaseProblem, branch_dataset, case_branches
-from rebdyn.periodic.compare import jumps_and_bifurcations, sweep_jumps
+from rebdyn.periodic.compare import jumps_and_bifurcations, on_stable_branch, sweep_jumps
 from rebdyn.sweeps import speed_sweep
 
 RPM = math.pi / 30.0
@@ -39,15 +39,16 @@ def test_each_sweep_jump_sits_at_a_fold(branch_and_sweep):
     assert [r["direction"] for r in rows] == ["down"], sweep_jumps(sweep)
     assert rows[0]["fold"] == (pytest.approx(folds.min() * RPM), 0.0)
     assert rows[0]["pp"][1] < rows[0]["pp"][0]
+    # the down jump leaves the upper stable sheet for the lower one: both ends on the
+    # branch (two coexisting stable orbits), the jump between sheets, not along one
+    assert rows[0]["on_branch"] == (True, True)
     # up: the two responses are close in p-p at the upper fold (6.2 and 6.5 um), so the
     # jump is located as where the sweep leaves the lower stable branch: it follows it
     # (3 %) up to the last grid speed before the fold and not after it
     first = int(br.bifurcation_point.values[kinds == "fold"][0])
-    lam, pp = br.parameter.values[:first], br.pp_uy.values[:first]
     up = sweep.sel(direction="up")
     w, y = up.speed.values, up.pp_uy.values
-    on = np.array([wk <= lam.max() and abs(yk / np.interp(wk, lam, pp) - 1) < 0.03
-                   for wk, yk in zip(w, y, strict=True)])
+    on = on_stable_branch(br.isel(point=slice(0, first)), w, y, rel=0.03)
     k = int(np.nonzero(on)[0].max())
     # (the first point starts from the static state and has not settled in the sweep's
     # 0.15 s transient: 4.0 um against 3.2 um)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import typer
 
 from ..errors import InputError
@@ -20,6 +22,9 @@ def continue_cmd(
     out: str = typer.Option(None, help="Write the branch Dataset (NetCDF, FILE.nc)."),
     switch: bool = typer.Option(True, help="Follow the period-2 branch of each period "
                                 "doubling."),
+    switch_at: str = typer.Option(None, "--switch-at", help="Switch only at the period "
+                                  "doublings nearest these values (comma list, the range's "
+                                  "unit), e.g. 8500."),
     ds_max: float = typer.Option(0.25, help="Largest step, a fraction of the range."),
     max_points: int = typer.Option(1000, help="Most orbits per branch."),
     json_out: bool = typer.Option(False, "--json", help="Print points and bifurcations (SI)."),
@@ -42,6 +47,18 @@ def continue_cmd(
         raise InputError(f"--max-points {max_points} is invalid: it must be >= 2")
     if not 0 < ds_max <= 1:
         raise InputError(f"--ds-max {ds_max} is invalid: it must be in (0, 1]")
+    at = None
+    if switch_at is not None:
+        try:
+            at = [float(v) for v in switch_at.split(",")]
+        except ValueError:
+            at = None
+        if not at or not all(math.isfinite(v) for v in at):
+            raise InputError(f"--switch-at {switch_at!r} is invalid: use numbers in "
+                             f"{unit or 'the parameter unit'}, comma-separated, e.g. 8500")
+        if not switch:
+            raise InputError(f"--switch-at {switch_at!r} is invalid with --no-switch: "
+                             "it chooses where to switch")
     sw = None
     if sweep is not None:
         from ..io import load_dataset
@@ -53,7 +70,7 @@ def continue_cmd(
     problem(a)  # the case, the model and the forcing period are checked here
     from ..periodic.case_branch import branch_dataset, branch_json, case_branches
 
-    branches = case_branches(problem, a, b, switch=switch, ds=min(0.02, ds_max),
+    branches = case_branches(problem, a, b, switch=switch, switch_at=at, ds=min(0.02, ds_max),
                              ds_max=ds_max, max_points=max_points)
     import sys
 
@@ -72,7 +89,8 @@ def continue_cmd(
     if plot is not None:
         from ..plotting.bifurcation_branches import plot_branches
 
-        plot_branches(ds, plot, sweep=sw, scale=1.0 / factor, unit=unit)
+        plot_branches(ds, plot, sweep=sw, scale=1.0 / factor, unit=unit,
+                      span=(a * factor, b * factor) if problem.key == "speed.shaft" else None)
     if json_out:
         print_json(branch_json(ds))
         return

@@ -25,7 +25,7 @@ from .rotor_field import rotor_field
 from .shooting import shoot
 
 __all__ = ["ALIASES", "parse_range", "parameter_key", "CaseProblem", "case_branches",
-           "branch_dataset", "branch_json"]
+           "switch_points", "branch_dataset", "branch_json"]
 
 #: alias: (case key, unit in the range, factor to SI, SI unit)
 ALIASES = {
@@ -146,14 +146,26 @@ def _start(problem, lam0, transient_periods, load_dir=1):
     return shoot(fld, x)
 
 
-def case_branches(problem, lam0, lam1, transient_periods=400, switch=True, **kw):
+def switch_points(bifurcations, at=None):
+    """The period doublings of ``bifurcations`` to switch at: all of them, or for each value
+    of ``at`` (the parameter, the range's unit) the one nearest to it (each once)."""
+    pds = [b for b in bifurcations if b.kind == PD]
+    if at is None or not pds:
+        return pds
+    chosen = {min(range(len(pds)), key=lambda i: abs(pds[i].lam - a)) for a in at}
+    return [pds[i] for i in sorted(chosen)]
+
+
+def case_branches(problem, lam0, lam1, transient_periods=400, switch=True, switch_at=None,
+                  **kw):
     """The main branch from ``lam0`` to ``lam1`` and, with ``switch``, the period-2 branch
-    of each of its period doublings: a list of :class:`~.arclength.Branch`."""
+    of each of its period doublings (or of those nearest the values ``switch_at``,
+    :func:`switch_points`): a list of :class:`~.arclength.Branch`."""
     orb = _start(problem, lam0, transient_periods)
     main = continue_orbits(problem, lam0, lam1, orb.x0, orbit=orb, **kw)
     out = [main]
     if switch:
-        for b in main.bifurcations:
+        for b in switch_points(main.bifurcations, switch_at):
             if b.kind == PD:
                 try:
                     out.append(switch_period_doubling(problem, main, b, lam1, **kw))

@@ -13,10 +13,11 @@ _MARK = {"fold": ("o", "tab:red"), "period-doubling": ("s", "tab:green"),
          "neimark-sacker": ("^", "tab:purple")}
 
 
-def plot_branches(ds, path, sweep=None, scale=1.0, unit=""):
+def plot_branches(ds, path, sweep=None, scale=1.0, unit="", span=None):
     """Write the figure of branch Dataset ``ds`` to ``path``; ``sweep`` a sweep Dataset
-    (dims direction, speed) drawn as points; ``scale`` converts the SI parameter to the
-    axis unit."""
+    (dims direction, speed) drawn as points, only those inside ``span`` (SI, the
+    continuation's range) when given; ``scale`` converts the SI parameter to the axis
+    unit."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -45,11 +46,14 @@ def plot_branches(ds, path, sweep=None, scale=1.0, unit=""):
             else:
                 y = np.interp(p, *_sorted(lam, pp))
             ax.plot(p, y, m, color=c, ms=6, ls="none", label=kind)
-    if sweep is not None:
+    if sweep is not None:  # drawn over the continuation's range (``span``) only
+        lo, hi = sorted(span) if span is not None else (-np.inf, np.inf)
         for d, m in (("up", "^"), ("down", "v")):
             if "direction" in sweep.dims and d in sweep.direction.values:
                 s = sweep.sel(direction=d)
-                ax.plot(s.speed.values * scale, s.pp_uy.values * 1e6, m, ms=3, color="0.5",
+                w = s.speed.values
+                k = (w >= lo * (1 - 1e-9)) & (w <= hi * (1 + 1e-9))
+                ax.plot(w[k] * scale, s.pp_uy.values[k] * 1e6, m, ms=3, color="0.5",
                         ls="none", label=f"sweep {d}")
     ax.set_xlabel(f"{ds.attrs.get('parameter', 'parameter')}" + (f" ({unit})" if unit else ""))
     ax.set_ylabel("p-p uy (um)")
