@@ -176,3 +176,26 @@ def test_period_doubling_cascade_of_the_driven_pendulum():
             br = switch_period_doubling(make, br, pds[0], 1.09, ds=0.05, ds_max=0.1)
             assert br.order == 2 ** len(found)
     assert found == pytest.approx([1.0663, 1.0793, 1.0821], rel=5e-4)
+
+
+def test_located_bifurcations_do_not_depend_on_the_step():
+    """A bifurcation is the zero of its test function on the branch (arclength.refine):
+    the Duffing folds and the pendulum's first flip come out the same from two different
+    step sequences (the same discretised flow: to ~1e-9), while the linear interpolation
+    between the two branch points around each moves with the step."""
+    duff = lambda W: ex.duffing(0.05, 1.0, 0.04, 0.1, W, steps=200)  # noqa: E731
+    pend = lambda g: ex.pendulum(g, steps=400)  # noqa: E731
+    f = pend(1.06)
+    xp, _ = flow(f, np.zeros(2), 0.0, 50 * f.period, 50 * f.steps, want_phi=False)
+    cases = [(duff, 0.8, 1.3, np.array([0.1, 0.0]), FOLD), (pend, 1.06, 1.075, xp, PD)]
+    for make, a, b, x0, kind in cases:
+        got = {}
+        for locate in (True, False):
+            for ds_max in (0.1, 0.03):
+                br = continue_orbits(make, a, b, x0, ds=0.02, ds_max=ds_max, locate=locate)
+                got[locate, ds_max] = sorted(v.lam for v in br.bifurcations if v.kind == kind)
+        assert len(got[True, 0.1]) == len(got[True, 0.03]) >= 1
+        assert got[True, 0.1] == pytest.approx(got[True, 0.03], rel=1e-8)
+        # the interpolated ones differ between the two runs by far more
+        diff = np.max(np.abs(np.subtract(got[False, 0.1], got[False, 0.03])))
+        assert diff > 1e-5 * (b - a), got

@@ -11,8 +11,8 @@ so it passes folds in ``lam``. ``H_x = M - I`` comes from the variational equati
 ``H_lam`` by a central difference in ``lam`` (two flows without the matrix). Step-size
 control: ``ds`` grows by 1.5 after a corrector of at most 3 iterations, halves after a
 failed one, and the run stops below ``ds_min``. A change in the number of multipliers
-outside the unit circle between two points is a bifurcation (:mod:`.floquet`); its
-parameter is interpolated linearly on the sign change of its test function.
+outside the unit circle between two points is a bifurcation (:mod:`.floquet`); it is
+located on the branch at the zero of its test function (:func:`refine`).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from .flow import flow, flow_states
 from .shooting import shoot
 
 __all__ = ["Point", "Bifurcation", "Branch", "continue_orbits", "switch_period_doubling", "detect",
-           "MERGE_POINTS", "MERGE_SPAN"]
+           "refine", "MERGE_POINTS", "MERGE_SPAN"]
 
 
 @dataclass
@@ -123,9 +123,92 @@ def _tangent(A, prev):
     return t / np.linalg.norm(t)
 
 
+def _correct(make, yp, t, sx, sl, order, dl, tol, max_iter):
+    """Newton on ``H(y) = 0``, ``t . (y - yp) = 0`` (scaled unknowns, module doc) from the
+    predictor ``yp``: ``(y, M)`` at the converged point, ``None`` when it does not converge."""
+    n = t.size - 1
+    eye = np.eye(n)
+    yc = yp.copy()
+    for _ in range(max_iter):
+        xc, lc = yc[:n] * sx, yc[n] * sl
+        r, M, _ = _residual(make, xc, lc, order)
+        if not np.all(np.isfinite(r)):
+            return None
+        hl = _h_lam(make, xc, lc, order, dl)
+        A = np.vstack([np.hstack([(M - eye) * sx[None, :] / sx[:, None],
+                                  (hl * sl / sx)[:, None]]), t[None, :]])
+        d = np.linalg.solve(A, -np.concatenate([r / sx, [t @ (yc - yp)]]))
+        yc = yc + d
+        if np.max(np.abs(d)) < tol:
+            _, M, _ = _residual(make, yc[:n] * sx, yc[n] * sl, order)
+            return yc, M
+    return None
+
+
+#: regula falsi steps that locate a bifurcation between its two branch points
+REFINE_STEPS = 10
+
+
+def refine(make, br, bif, order, sx, sl, dl, tol=1e-8, max_iter=8):
+    """Locate ``bif`` on the branch between its two points ``a``, ``b``: the zero of its
+    test function (:func:`.floquet.test_functions`) on the branch, by regula falsi
+    (Illinois) along the chord ``a b``, each trial point corrected onto the branch in the
+    plane normal to the chord. Where the test function has the same sign at ``a`` and
+    ``b`` (a Neimark-Sacker pair that is real at one of them), bisection on the number of
+    multipliers outside the unit circle instead. A linear interpolation between ``a`` and
+    ``b`` moves with the step there (docs/periodic.md); this does not. ``bif.lam`` and
+    ``bif.x0`` are replaced when the trial points converge (else kept)."""
+    pa, pb = br.points[bif.index - 1], br.points[bif.index]
+    k = {FOLD: 0, PD: 1, NS: 2}[bif.kind]
+    n = pa.x0.size
+    ya = np.concatenate([pa.x0 / sx, [pa.lam / sl]])
+    chord = np.concatenate([pb.x0 / sx, [pb.lam / sl]]) - ya
+    length = float(np.linalg.norm(chord))
+    if not length > 0:
+        return
+    ga = test_functions(pa.monodromy, pa.multipliers)[k]
+    gb = test_functions(pb.monodromy, pb.multipliers)[k]
+    by_sign = ga * gb < 0
+    count_a = _outside(pa.multipliers)
+    t = chord / length
+    sa, sb, side, got = 0.0, 1.0, 0, None
+    for _ in range(REFINE_STEPS):
+        sc = sa + ga / (ga - gb) * (sb - sa) if by_sign else 0.5 * (sa + sb)
+        try:
+            res = _correct(make, ya + sc * chord, t, sx, sl, order, dl, tol, max_iter)
+        except (InputError, ComputationError, np.linalg.LinAlgError):
+            res = None
+        if res is None:
+            break
+        got = res
+        mu = floquet(res[1])
+        if not by_sign:
+            if _outside(mu) == count_a:
+                sa = sc
+            else:
+                sb = sc
+            continue
+        g = test_functions(res[1], mu)[k]
+        if g == 0 or (sb - sa) * length < 10 * tol:
+            break
+        if g * ga > 0:
+            sa, ga = sc, g
+            if side == 1:
+                gb *= 0.5
+            side = 1
+        else:
+            sb, gb = sc, g
+            if side == -1:
+                ga *= 0.5
+            side = -1
+    if got is not None:
+        bif.lam = float(got[0][n] * sl)
+        bif.x0 = got[0][:n] * sx
+
+
 def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5, ds_max=0.1,
                     max_points=400, tol=1e-8, max_iter=8, orbit=None, heading=None,
-                    stop=None, bounds=None):
+                    stop=None, bounds=None, locate=True):
     """Follow the periodic orbits of ``make(lam)`` (a :class:`~.field.Field` factory) from
     ``lam0`` towards ``lam_end``; ``ds`` in units of ``|lam_end - lam0|`` (scaled
     arclength). Returns a :class:`Branch`; stops when ``lam`` leaves the range, after
@@ -133,7 +216,8 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
     ``heading`` (a vector ``(dx, dlam)``) orients the first step instead of towards
     ``lam_end``; ``stop(x0, lam)`` true ends the branch after that point (``"joined"``);
     ``bounds`` ``(lo, hi)``: the range the branch may cover, instead of
-    ``[lam0, lam_end]``."""
+    ``[lam0, lam_end]``; ``locate``: each bifurcation found is located on the branch
+    (:func:`refine`) instead of interpolated between its two points."""
     sl = abs(lam_end - lam0)
     if not sl > 0:
         raise ValueError("continuation: empty parameter range")
@@ -222,7 +306,10 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
         br.step_sizes.append(ds)
         br.iterations.append(iters)
         add_point(lam, x, M)
+        nb = len(br.bifurcations)
         detect(br, len(br.points) - 1, sl)
+        if locate and len(br.bifurcations) > nb:
+            refine(make, br, br.bifurcations[-1], order, sx, sl, dl, tol, max_iter)
         if q > Q_SHRINK:
             ds = max(0.5 * ds, ds_min)
         elif iters <= 4 and q < Q_GROW:
