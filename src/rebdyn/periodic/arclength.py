@@ -437,6 +437,12 @@ def _switch_candidates(make, branch, bif, k, amplitude):
                 yield p.x0 + sgn * amp * v, p.lam
 
 
+#: a switched branch that comes back within this fraction of the orbit's size of the flip
+#: it started from (and 0.1 of it relative in the parameter), after going ten times
+#: further away, ends there
+RETURN_TO_FLIP = 0.03
+
+
 def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
     """The period-2k branch born at period doubling ``bif`` of ``branch`` (order k).
 
@@ -446,8 +452,8 @@ def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
     side where the period-2k branch exists (past the flip for a supercritical one,
     before it for a subcritical one). The branch is continued from there away from the
     flip, and ends (``status`` ``"joined"``) where it merges into a period-k orbit again
-    (the flip at the other end of a period-doubling bubble), in the range or at
-    ``lam_end``."""
+    (the flip at the other end of a period-doubling bubble) or comes back to the flip it
+    started from (:data:`RETURN_TO_FLIP`), in the range or at ``lam_end``."""
     k = branch.order
     order = 2 * k
     pb = branch.points[bif.index]
@@ -458,6 +464,19 @@ def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
         fld = make(lam)
         xh, _ = flow(fld, x, 0.0, k * fld.period, k * fld.steps, want_phi=False)
         return np.max(np.abs(xh - x) / sx) < 1e-5
+
+    went_away = [False]
+
+    def ended(x, lam):
+        """Back on a period-k orbit, or back at the flip it started from after going away
+        from it (a closed path through the flip: the steps pass the flip without landing
+        on it, and the branch would go round again as the half-period-shifted copy)."""
+        if period_k(x, lam):
+            return True
+        d = float(np.max(np.abs(x - bif.x0) / sx))
+        went_away[0] = went_away[0] or d > 10 * RETURN_TO_FLIP
+        return (went_away[0] and d < RETURN_TO_FLIP
+                and abs(lam - bif.lam) <= RETURN_TO_FLIP * 0.1 * abs(bif.lam))
 
     for x, lam in _switch_candidates(make, branch, bif, k, amplitude):
         if not (lo <= lam <= hi) or period_k(x, lam):
@@ -472,6 +491,6 @@ def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
         end = hi if lam >= bif.lam else lo
         if end != lam:
             return continue_orbits(make, lam, end, orb.x0, order=order, orbit=orb,
-                                   heading=heading, stop=period_k, bounds=(lo, hi), **kw)
+                                   heading=heading, stop=ended, bounds=(lo, hi), **kw)
     raise ComputationError(f"branch switching: no period-{order} orbit found near the "
                            f"period doubling at {bif.lam:.6g}")
