@@ -161,17 +161,33 @@ def point_summary(system, omega: float, ds) -> dict:
         "poincare_uy": _per_rev(ds, fs),
         "error": "",
     }
-    summary["spectrum_uy"], summary["kind"] = _spectrum_and_kind(ds, y, fs, summary)
+    summary["spectrum_uy"], summary["kind"] = _spectrum_and_kind(
+        ds, y, fs, summary, None if _unbalanced(system) else fb)
     return summary
+
+
+def _unbalanced(system) -> bool:
+    from .rotor import UNB_NONE
+
+    return system.unbalance.selector != UNB_NONE and system.unbalance.eccentricity != 0.0
 
 
 #: Frequency grid of the waterfall spectra, Hz.
 WATERFALL_F = np.linspace(0.0, 8000.0, 801)
 
 
-def _spectrum_and_kind(ds, y, fs, summary):
+def _spectrum_and_kind(ds, y, fs, summary, fb=None):
     """uy amplitude spectrum on the waterfall grid, and the classification of
-    the point from its once-per-revolution section (rule in analysis.classify)."""
+    the point (rule in analysis.classify).
+
+    With unbalance the section is once per shaft revolution, as the stored
+    ``poincare_uy``, with the rule's default scale. Without unbalance (``fb``
+    given) the only forcing is the element pass, and the section is once per
+    element pass, ``1/fb`` (docs/periodic.md, "The forcing period"), each
+    coordinate scaled by its peak-to-peak over the window: sampled once a
+    revolution (fb/fs = 4.3 on the paper's bearing) and scaled by the section's
+    own spread, the balanced rotor's period-1 orbits were labelled
+    quasi-periodic."""
     from .analysis.classify import classify_signal
     from .analysis.spectrum import amplitude_spectrum
 
@@ -182,9 +198,17 @@ def _spectrum_and_kind(ds, y, fs, summary):
     P = np.asarray(summary["poincare_uy"])
     from .analysis.poincare import poincare_section
 
-    _, us, vs = poincare_section(t, ds["u"].values, ds["v"].values, 1.0 / fs, t0=t[0])
+    u, v = ds["u"].values, ds["v"].values
+    scale = None
+    period = 1.0 / fs
+    if fb is not None and fb > 0.0:
+        period = 1.0 / fb
+        w = np.column_stack([u[:, 0], u[:, 1], v[:, 0], v[:, 1]])
+        scale = np.maximum(np.ptp(w, axis=0), 1e-300)
+    _, us, vs = poincare_section(t, u, v, period, t0=t[0])
     pts = np.column_stack([us[:, 0], us[:, 1], vs[:, 0], vs[:, 1]]) if len(P) else P
-    kind = classify_signal(pts, y, dt, n_max=4, tol=2e-2).kind if len(pts) >= 8 else "too short"
+    kind = (classify_signal(pts, y, dt, n_max=4, tol=2e-2, scale=scale).kind
+            if len(pts) >= 8 else "too short")
     return spec, kind
 
 
