@@ -29,8 +29,10 @@ install: $(PRIMED)
 demo: $(PRIMED)
 	$(BIN)/rebdyn demo --out demo-output
 
+# the tests on every core (pytest-xdist; tests/integration/cli_helpers.py's
+# default_sigint for the children its workers would otherwise start deaf to Ctrl-C)
 test: $(PRIMED)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist worksteal
 
 $(BENCHED): $(STAMP)
 	if $(BIN)/python -m pip install --quiet -e ".[bench]"; then touch $(BENCHED); else \

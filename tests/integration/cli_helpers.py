@@ -15,9 +15,18 @@ import contextlib
 import io
 import json
 import os
+import signal
 import subprocess
 import sys
 import warnings
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` of a child the test will interrupt: SIGINT to its default. A runner
+    that ignores SIGINT (pytest-xdist's workers do) passes the ignored disposition on,
+    and Python then installs no KeyboardInterrupt handler in the child: the signal was
+    lost and the child ran to its end."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def rebdyn(*args: str, cwd=None, timeout: float = 300) -> subprocess.CompletedProcess:

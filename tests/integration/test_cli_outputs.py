@@ -20,7 +20,7 @@ import xarray as xr
 
 from tests.paper import write_paper_case
 
-from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_here
+from .cli_helpers import assert_one_line_error, default_sigint, rebdyn, rebdyn_here
 
 SHORT_RUN = ("--duration", "0.01 s", "--transient", "0.005 s", "--steps-per-rev", "128")
 
@@ -196,7 +196,8 @@ def test_interrupted_study_says_what_it_kept(tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
     proc = subprocess.Popen(
         [sys.executable, "-m", "rebdyn", "study", case, "--out", str(store), "--workers", "1"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path,
+        preexec_fn=default_sigint)
     deadline = time.monotonic() + 600  # a loaded machine: the first unit may take minutes
     try:
         while time.monotonic() < deadline:

@@ -8,7 +8,7 @@ import re
 import pytest
 import xarray as xr
 
-from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_here
+from .cli_helpers import assert_one_line_error, default_sigint, rebdyn, rebdyn_here
 
 SHORT_SWEEP = ("--set", "sweep.duration=0.02 s", "--set", "sweep.transient=0.01 s",
                "--set", "sweep.revolutions_min=4")
@@ -197,6 +197,7 @@ def test_interrupted_sweep_keeps_finished_points(tmp_path):
          "--direction", "up", "--set", 'sweep.duration="0.3 s"',
          "--set", 'sweep.transient="0.2 s"', "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+        preexec_fn=default_sigint,
     )
     rows = 0
     deadline = time.monotonic() + 240
