@@ -191,6 +191,35 @@ def slice_load(delta, fpar, centrifugal):
 
 
 @njit(cache=True, inline="always")
+def _slice_bounds(fpar, ns):
+    """``max |z_k|``, ``min 2 p(z_k)`` and ``max |2 p(z_k)|`` over a roller's slices."""
+    zm = 0.0
+    pmin = math.inf
+    pmax = 0.0
+    for k in range(ns):
+        zm = max(zm, abs(fpar[FP_HEADER + k]))
+        pk = fpar[FP_HEADER + ns + k]
+        pmin = min(pmin, pk)
+        pmax = max(pmax, abs(pk))
+    return zm, pmin, pmax
+
+
+@njit(cache=True, inline="always")
+def _clear_of_contact(a, b, zm, pmin, pmax, thr):
+    """True when no slice ``k`` of a roller with ``a = ux cos psi + uy sin psi - Gr/2`` and
+    tilt ``b = thy cos psi - thx sin psi`` can carry load (:func:`_slice_bounds` gives
+    ``zm``, ``pmin``, ``pmax``; ``thr`` is the contact threshold of :func:`slice_load`: 0,
+    or the centrifugal ``do0``). Every deflection ``d_k = a + b z_k - 2 p(z_k)`` is at most
+    ``a + |b| zm - pmin``, and the rounding of each computed ``d_k`` is below ``4 u (|a| +
+    |b| zm + pmax)`` (``u`` the unit roundoff), so a bound below ``thr`` by ``1e-14`` of
+    that scale proves ``slice_load(d_k) = (0, 0)`` for every slice: the slice loop would
+    add nothing."""
+    reach = abs(b) * zm
+    scale = abs(a) + reach + pmax + abs(thr)
+    return a + reach - pmin + 1e-14 * scale <= thr
+
+
+@njit(cache=True, inline="always")
 def _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, defects):
     """The element loop of :func:`roller_eval` and :func:`roller_defect_eval`.
 
@@ -217,6 +246,10 @@ def _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, defects):
     s = math.sin(phi)
     nload = 0
     k00 = k01 = k03 = k04 = k11 = k13 = k14 = k33 = k34 = k44 = 0.0
+    # the slices' bounds (_slice_bounds), found at the first roller that needs its slices
+    zm = -1.0
+    pmin = pmax = 0.0
+    thr = fpar[FP_DO0] if centrifugal else 0.0
     for j in range(Z):
         if j > 0:
             # rotate (c, s) by dpsi: exact up to rounding, no sin/cos per element
@@ -229,7 +262,11 @@ def _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, defects):
         if defects:
             htot, full = roller_depth(ipar, fpar, IP_SIZE, j, Z, phi, ns)
         qj = 0.0
-        if flat and b == 0.0 and full:
+        lumped = flat and b == 0.0 and full
+        bound = not lumped and not (defects and htot > 0.0)
+        if bound and zm < 0.0:
+            zm, pmin, pmax = _slice_bounds(fpar, ns)
+        if lumped:
             qs, dqs = slice_load(a - htot if htot > 0.0 else a, fpar, centrifugal)
             if qs > 0.0:
                 qj = ns * qs
@@ -244,6 +281,10 @@ def _roller_loop(ipar, fpar, u, phi, W, K, q, want_jac, defects):
                     k33 += kz * s * s
                     k34 -= kz * s * c
                     k44 += kz * c * c
+        elif bound and _clear_of_contact(a, b, zm, pmin, pmax, thr):
+            # no slice of this roller reaches contact (a bound on every slice's deflection,
+            # rounding included): its slice loop would add nothing, so it is skipped
+            pass
         else:
             w3 = 0.0
             w4 = 0.0
