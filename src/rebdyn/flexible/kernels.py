@@ -43,13 +43,22 @@ def support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, 
     in ``p``, ``sidx[s, 4:]`` those of its housing (the outer ring's ``[x, y]``; -1 without a
     housing, and always for the tilts): the bearing sees the shaft minus the housing,
     ``d_s = L_s p`` (Eq. F4 of ``docs/flexible.md``), and the housing carries ``-Wb_s``."""
-    ns = kinds.shape[0]
     u = np.zeros(5)
     W = np.zeros(5)
     K = np.zeros((5, 5))
+    q = np.zeros(max(np.max(nel), 1) if nel.shape[0] > 0 else 1)
+    return _support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, f, J,
+                           want_jac, Wrec, u, W, K, q)
+
+
+@njit(cache=True, inline="always")
+def _support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, f, J,
+                    want_jac, Wrec, u, W, K, q):
+    """:func:`support_forces` with its scratch arrays given (``u``, ``W`` (5,), ``K`` (5, 5),
+    ``q`` (at least the largest element count)): the time loops allocate them once."""
+    ns = kinds.shape[0]
     bad = 0
     for s in range(ns):
-        q = np.zeros(max(nel[s], 1))
         for k in range(4):
             u[_MAP[k]] = p[sidx[s, k]]
             if sidx[s, 4 + k] >= 0:
@@ -97,31 +106,53 @@ def _load(t, Fs, Bu, amt, ang, w0, wdot, F):
     return w, th
 
 
-@njit(cache=True)
-def _accel(t, p, v, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar, foff,
-           sidx, ratio, cage0, nel, a, Wrec):
+@njit(cache=True, inline="always")
+def _accel(t, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar,
+           foff, sidx, ratio, cage0, a, Wrec, F, fb, r, u, W, Kb, q):
+    """``a = M^-1 (F - fb - K p - (C + w G) v)`` (Eq. F3) into ``a``, from the transposed
+    matrices (``MinvT = (M^-1)^T``, ``KT = K^T``, ...: :func:`_transposed`); ``F``, ``fb``, ``r``
+    (n,) and ``u``, ``W``, ``Kb``, ``q`` (:func:`_support_forces`) are scratch arrays
+    allocated once by the caller. Returns the number of failed bearing evaluations."""
     n = p.shape[0]
-    F = np.zeros(n)
     w, th = _load(t, Fs, Bu, amt, ang, w0, wdot, F)
-    fb = np.zeros(n)
-    J = np.zeros((1, 1))
-    bad = support_forces(p, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, fb, J,
-                         False, Wrec)
-    # r = F - fb - K p - (C + w G) v and a = M^-1 r as plain loops: on these small dense
-    # matrices a BLAS call per product and the temporaries of C + w G cost more than the
-    # arithmetic (benchmarks/bench_flexible.py, docs/flexible.md)
-    r = np.empty(n)
     for i in range(n):
-        acc = F[i] - fb[i]
-        for j in range(n):
-            acc -= K[i, j] * p[j] + (C[i, j] + w * G[i, j]) * v[j]
-        r[i] = acc
+        fb[i] = 0.0
+    bad = _support_forces(p, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, Kb,
+                          False, Wrec, u, W, Kb, q)
+    # r = F - fb - K p - (C + w G) v and a = M^-1 r as plain loops over the transposed
+    # matrices (KT[j, i] = K[i, j]): each r[i] and a[i] sums its terms in the order j = 0,
+    # 1, ... as a row loop would, but the inner loop runs over i, independent sums the
+    # compiler vectorises instead of one chain of dependent additions (docs/flexible.md)
     for i in range(n):
-        acc = 0.0
-        for j in range(n):
-            acc += Minv[i, j] * r[j]
-        a[i] = acc
+        r[i] = F[i] - fb[i]
+    for j in range(n):
+        pj = p[j]
+        vj = v[j]
+        for i in range(n):
+            r[i] -= KT[j, i] * pj + (CT[j, i] + w * GT[j, i]) * vj
+    for i in range(n):
+        a[i] = 0.0
+    for j in range(n):
+        rj = r[j]
+        for i in range(n):
+            a[i] += MinvT[j, i] * rj
     return bad
+
+
+@njit(cache=True)
+def _transposed(Minv, K, C, G):
+    """Contiguous transposes of the matrices of :func:`_accel`."""
+    return (np.ascontiguousarray(Minv.T), np.ascontiguousarray(K.T), np.ascontiguousarray(C.T),
+            np.ascontiguousarray(G.T))
+
+
+@njit(cache=True)
+def _scratch(n, nel):
+    """The scratch arrays of :func:`_accel` after ``a``, ``Wrec``: ``F``, ``fb``, ``r``,
+    ``u``, ``W``, ``Kb``, ``q``."""
+    nq = max(np.max(nel), 1) if nel.shape[0] > 0 else 1
+    return (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(5), np.zeros(5), np.zeros((5, 5)),
+            np.zeros(nq))
 
 
 @njit(cache=True)
@@ -129,7 +160,11 @@ def rk4_run(p0, v0, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, every
             kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, P, V, WR):
     """Classical RK4 over ``nsteps`` steps of ``dt`` from ``t = 0``; writes ``p``, ``p'`` and
     the bearing forces every ``every`` steps into ``P``, ``V``, ``WR`` (row 0: the start).
-    Returns ``nsteps`` or ``-(step + 1)`` at the first non-finite state."""
+    Returns ``nsteps`` or ``-(step + 1)`` at the first non-finite state.
+
+    Every array is allocated before the loop and the stage updates are plain loops, in the
+    order of the array expressions ``p + (dt / 2) v``, ``p + dt / 6 (v + 2 v2 + 2 v3 + v4)``
+    (the same bits): a step allocates nothing."""
     n = p0.shape[0]
     ns = kinds.shape[0]
     p = p0.copy()
@@ -138,37 +173,54 @@ def rk4_run(p0, v0, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, every
     k2 = np.zeros(n)
     k3 = np.zeros(n)
     k4 = np.zeros(n)
+    p2 = np.zeros(n)
+    v2 = np.zeros(n)
+    p3 = np.zeros(n)
+    v3 = np.zeros(n)
+    p4 = np.zeros(n)
+    v4 = np.zeros(n)
     Wrec = np.zeros((ns, 2))
     tmp = np.zeros((ns, 2))
-    _accel(0.0, p, v, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar, foff,
-           sidx, ratio, cage0, nel, k1, Wrec)
+    F, fb, r, u, W, Kb, q = _scratch(n, nel)
+    MinvT, KT, CT, GT = _transposed(Minv, K, C, G)
+    _accel(0.0, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar, foff,
+           sidx, ratio, cage0, k1, Wrec, F, fb, r, u, W, Kb, q)
     P[0] = p
     V[0] = v
     WR[0] = Wrec
     row = 1
+    h2 = 0.5 * dt
+    h6 = dt / 6.0
     for step in range(nsteps):
         t = step * dt
-        _accel(t, p, v, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar,
-               foff, sidx, ratio, cage0, nel, k1, Wrec)
-        p2 = p + 0.5 * dt * v
-        v2 = v + 0.5 * dt * k1
-        _accel(t + 0.5 * dt, p2, v2, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar,
-               ioff, fpar, foff, sidx, ratio, cage0, nel, k2, tmp)
-        p3 = p + 0.5 * dt * v2
-        v3 = v + 0.5 * dt * k2
-        _accel(t + 0.5 * dt, p3, v3, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar,
-               ioff, fpar, foff, sidx, ratio, cage0, nel, k3, tmp)
-        p4 = p + dt * v3
-        v4 = v + dt * k3
-        _accel(t + dt, p4, v4, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff,
-               fpar, foff, sidx, ratio, cage0, nel, k4, tmp)
-        p = p + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        v = v + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        if not np.all(np.isfinite(p)):
+        _accel(t, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar,
+               foff, sidx, ratio, cage0, k1, Wrec, F, fb, r, u, W, Kb, q)
+        for i in range(n):
+            p2[i] = p[i] + h2 * v[i]
+            v2[i] = v[i] + h2 * k1[i]
+        _accel(t + h2, p2, v2, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar,
+               ioff, fpar, foff, sidx, ratio, cage0, k2, tmp, F, fb, r, u, W, Kb, q)
+        for i in range(n):
+            p3[i] = p[i] + h2 * v2[i]
+            v3[i] = v[i] + h2 * k2[i]
+        _accel(t + h2, p3, v3, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar,
+               ioff, fpar, foff, sidx, ratio, cage0, k3, tmp, F, fb, r, u, W, Kb, q)
+        for i in range(n):
+            p4[i] = p[i] + dt * v3[i]
+            v4[i] = v[i] + dt * k3[i]
+        _accel(t + dt, p4, v4, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff,
+               fpar, foff, sidx, ratio, cage0, k4, tmp, F, fb, r, u, W, Kb, q)
+        finite = True
+        for i in range(n):
+            p[i] = p[i] + h6 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
+            v[i] = v[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            if not math.isfinite(p[i]):
+                finite = False
+        if not finite:
             return -(step + 1)
         if (step + 1) % every == 0 and row < P.shape[0]:
-            _accel(t + dt, p, v, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff,
-                   fpar, foff, sidx, ratio, cage0, nel, k1, Wrec)
+            _accel(t + dt, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff,
+                   fpar, foff, sidx, ratio, cage0, k1, Wrec, F, fb, r, u, W, Kb, q)
             P[row] = p
             V[row] = v
             WR[row] = Wrec
@@ -191,13 +243,14 @@ def newmark_run(p0, v0, M, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, ever
     Wrec = np.zeros((ns, 2))
     Minv = np.linalg.inv(M)
     a = np.zeros(n)
-    _accel(0.0, p, v, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar, foff,
-           sidx, ratio, cage0, nel, a, Wrec)
+    F, fb, r, u, W, Kb, q = _scratch(n, nel)
+    MinvT, KT, CT, GT = _transposed(Minv, K, C, G)
+    _accel(0.0, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar, foff,
+           sidx, ratio, cage0, a, Wrec, F, fb, r, u, W, Kb, q)
     P[0] = p
     V[0] = v
     WR[0] = Wrec
     row = 1
-    F = np.zeros(n)
     c0 = 4.0 / (h * h)
     c1 = 2.0 / h
     for step in range(nsteps):
@@ -209,10 +262,10 @@ def newmark_run(p0, v0, M, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, ever
         for _ in range(max_iter):
             an = c0 * (x - p) - 4.0 / h * v - a
             vn = v + 0.5 * h * (a + an)
-            fb = np.zeros(n)
+            fb[:] = 0.0
             J = c0 * M + c1 * D + K
-            support_forces(x, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, fb, J,
-                           True, Wrec)
+            _support_forces(x, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, J,
+                            True, Wrec, u, W, Kb, q)
             R = M @ an + D @ vn + K @ x + fb - F
             dx = np.linalg.solve(J, -R)
             x = x + dx
@@ -228,10 +281,9 @@ def newmark_run(p0, v0, M, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, ever
         a = an
         p = x
         if (step + 1) % every == 0 and row < P.shape[0]:
-            fb = np.zeros(n)
-            Jd = np.zeros((1, 1))
-            support_forces(p, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, fb, Jd,
-                           False, Wrec)
+            fb[:] = 0.0
+            _support_forces(p, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, Kb,
+                            False, Wrec, u, W, Kb, q)
             P[row] = p
             V[row] = v
             WR[row] = Wrec
