@@ -40,7 +40,12 @@ def initial_step(mid, expo, t_end, y, f0, rtol, atol, par, work):
         dny += (y[i] / sk) ** 2
     h = 0.01 * math.sqrt(dny / dnf) if dnf > 1e-10 and dny > 1e-10 else 1e-6
     h = min(h, t_end)
-    y1 = y + h * f0
+    # an explicit loop, not the array expression ``y + h * f0``: inside the loops'
+    # entries (compiled with ``parallel=True``) that would be a parfor, which wakes
+    # the thread pool at every call and leaves a worker spinning on the other core
+    y1 = np.empty(n2)
+    for i in range(n2):
+        y1[i] = y[i] + h * f0[i]
     f1 = np.empty(n2)
     model_rhs(mid, h, y1, f1, par, work)
     der2 = 0.0
