@@ -103,3 +103,16 @@ def angle_deg(value: str | None, name: str, default: float) -> float:
 def print_json(obj) -> None:
     """One JSON object on stdout; non-finite numbers become null."""
     print(json.dumps(jsonable(obj), allow_nan=False))
+
+
+def interrupted_study_exit(stop, noun: str):
+    """Say what an interrupted study's store keeps (long work never loses what it
+    finished), in one line on stderr, and give the ``typer.Exit(130)`` to raise."""
+    import sys
+
+    import typer
+
+    print(f"rebdyn: interrupted: {stop.recorded} of {stop.total} {noun} kept in "
+          f"'{stop.store}' ({stop.computed} in this run); run the same command again to "
+          "compute the rest", file=sys.stderr)
+    return typer.Exit(130)

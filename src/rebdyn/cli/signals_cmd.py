@@ -5,10 +5,8 @@ from __future__ import annotations
 import sys
 import time
 
-import typer
-
 from ..errors import InputError
-from .common import print_json
+from .common import interrupted_study_exit, print_json
 
 
 def run_signals(sc, base, *, out, scheduler, workers, security, batch, retry_failed,
@@ -45,10 +43,7 @@ def run_signals(sc, base, *, out, scheduler, workers, security, batch, retry_fai
         res = run_signal_study(plan, base, out, scheduler=scheduler, workers=workers,
                                security=security, retry_failed=retry_failed, progress=progress)
     except StudyInterrupted as stop:
-        print(f"rebdyn: interrupted: {stop.recorded} of {stop.total} records in "
-              f"'{stop.store}' ({stop.computed} in this run); run the same command again to "
-              "compute the rest", file=sys.stderr)
-        raise typer.Exit(130) from None
+        raise interrupted_study_exit(stop, "records") from None
     if json_out:
         print_json(res.summary())
         return

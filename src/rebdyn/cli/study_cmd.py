@@ -8,7 +8,7 @@ import time
 import typer
 
 from ..errors import InputError
-from .common import print_json
+from .common import interrupted_study_exit, print_json
 
 
 def study_cmd(
@@ -83,11 +83,7 @@ def study_cmd(
                         workers=workers, security=security, batch=batch,
                         retry_failed=retry_failed, progress=progress, notice=notice)
     except StudyInterrupted as stop:
-        # long work never loses what it finished: say what the store keeps
-        print(f"rebdyn: interrupted: {stop.recorded} of {stop.total} units recorded in "
-              f"'{stop.store}' ({stop.computed} in this run); run the same command again to "
-              "compute the rest", file=sys.stderr)
-        raise typer.Exit(130) from None
+        raise interrupted_study_exit(stop, "units") from None
     if json_out:
         print_json(res.summary())
         return

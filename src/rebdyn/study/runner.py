@@ -182,6 +182,24 @@ def local_cluster(n_workers: int | None = None, config: dict | None = None, **kw
         return LocalCluster(**opts)
 
 
+def study_client(client, scheduler, security, workers, own: list):
+    """``(client, n_workers)`` of a study: ``client`` as given, else one connected to
+    ``scheduler``, else one on a local cluster of ``workers``; what it opens goes into
+    ``own`` (client first, for :func:`_close`); ``n_workers`` the scheduler's threads."""
+    if client is None:
+        from dask.distributed import Client
+
+        if scheduler is not None:
+            client = connect(scheduler, security)
+        else:
+            cluster = local_cluster(workers)
+            own.append(cluster)
+            client = Client(cluster)
+        own.insert(0, client)
+    info = client.scheduler_info()
+    return client, max(1, sum(w.get("nthreads", 1) for w in info["workers"].values()))
+
+
 def _plan_of(case, base, overrides) -> StudyPlan:
     from ..cases.loader import read_case
     from ..cases.schema import Case
@@ -363,18 +381,9 @@ def run_study(
                 record(run_task(spec))
                 report(0)
         elif todo:
-            from dask.distributed import Client, as_completed
+            from dask.distributed import as_completed
 
-            if client is None:
-                if scheduler is not None:
-                    client = connect(scheduler, security)
-                else:
-                    cluster = local_cluster(workers)
-                    own.append(cluster)
-                    client = Client(cluster)
-                own.insert(0, client)
-            info = client.scheduler_info()
-            n_workers = max(1, sum(w.get("nthreads", 1) for w in info["workers"].values()))
+            client, n_workers = study_client(client, scheduler, security, workers, own)
             specs = _task_specs(plan, todo, task_groups(plan, todo, n_workers, setting))
             keys = {}
             futures = []

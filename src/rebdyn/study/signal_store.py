@@ -259,7 +259,7 @@ def run_signal_study(sc, base, store=None, *, scheduler=None, workers=None, clie
 
 def _run(plan, path, scheduler, workers, client, security, retry_failed, progress,
          stop_after, t0) -> SignalStudyResult:
-    from .runner import StudyInterrupted, _close, connect, local_cluster
+    from .runner import StudyInterrupted, _close, study_client
 
     db = SignalStore(path, plan)
     done = db.finished(retry_failed)
@@ -290,18 +290,9 @@ def _run(plan, path, scheduler, workers, client, security, retry_failed, progres
             for spec in specs:
                 record(run_signal_task(spec))
         elif specs:
-            from dask.distributed import Client, as_completed
+            from dask.distributed import as_completed
 
-            if client is None:
-                if scheduler is not None:
-                    client = connect(scheduler, security)
-                else:
-                    cluster = local_cluster(workers)
-                    own.append(cluster)
-                    client = Client(cluster)
-                own.insert(0, client)
-            info = client.scheduler_info()
-            n_workers = max(1, sum(w.get("nthreads", 1) for w in info["workers"].values()))
+            client, n_workers = study_client(client, scheduler, security, workers, own)
             keys = {}
             futures = []
             for k, spec in enumerate(specs):
