@@ -55,7 +55,7 @@ def _disk_end(ds):
     return np.array([float(ds.x.sel(node="disk0")[-1]), float(ds.y.sel(node="disk0")[-1])])
 
 
-def _ross_run(c, sysm, dt, repeat):
+def _ross_run(c, sysm, dt, repeat, newmark_type="simple"):
     from rebdyn.flexible._ross import import_ross
     from rebdyn.flexible.model import ross_rotor_from_segments
     from rebdyn.supports import GRAVITY
@@ -79,7 +79,8 @@ def _ross_run(c, sysm, dt, repeat):
     sup = [(s.bearing, s.cage_angle, 6 * s.node) for s in sysm.supports]
     lat = np.array([0, 1, 3, 4])
 
-    def add_to_rhs(step, time_step=None, disp_resp=None, velc_resp=None, accl_resp=None):
+    def add_to_rhs(step, time_step=None, disp_resp=None, velc_resp=None, accl_resp=None,
+                   args=None):
         f = np.zeros(n)
         th = SPEED * step * dt
         for b, phi0, k in sup:
@@ -91,7 +92,7 @@ def _ross_run(c, sysm, dt, repeat):
 
     wall, cpu, res = _timed(lambda: rot.run_time_response(
         SPEED, F, t, method="newmark", add_to_RHS=add_to_rhs, K=rot.K0,
-        C=rot.C0 + ALPHA * rot.M0), repeat)
+        C=rot.C0 + ALPHA * rot.M0, newmark_type=newmark_type), repeat)
     node = sysm.rotor.disk_nodes[0]
     y = res.yout[-1]
     return (wall, cpu, np.array([y[6 * node], y[6 * node + 1]]),

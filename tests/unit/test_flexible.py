@@ -168,7 +168,8 @@ def test_unbalance_response_matches_ross(ross_rotor, flex):
     at five speeds, one within 5 % of the first critical speed."""
     crit = np.sort(ross_rotor.run_modal(0.0, num_modes=8).wn)[0]
     speeds = np.array([0.3, 0.7, 0.97, 1.3, 2.5]) * crit
-    resp = ross_rotor.run_unbalance_response(UNB_NODE, UNB, 0.0, frequency=speeds)
+    # the speeds positionally: ROSS 2.3 names the argument frequency, ROSS 3 speed_range
+    resp = ross_rotor.run_unbalance_response(UNB_NODE, UNB, 0.0, speeds)
     ross_amp = np.abs(resp.forced_resp[[6 * UNB_NODE, 6 * UNB_NODE + 1], :]).T
     ours = np.abs(_system(flex, 20000.0).unbalance_response(speeds, UNB_NODE))
     np.testing.assert_allclose(ours, ross_amp, rtol=1e-2)
