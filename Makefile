@@ -10,6 +10,14 @@ PRIMED := $(VENV)/.primed
 # touched when numbalsoda failed to build, so that a later `make bench` retries
 BENCHED := $(VENV)/.bench-installed
 SOURCES := $(shell find src/rebdyn -name '*.py' -o -name '*.toml')
+# the flexible benchmark's second venv (docs/flexible.md, "Benchmark against ROSS's own
+# Newmark"): ROSS 3's robust Newmark needs Python >= 3.13, the project's venv stays on 3.11.
+# PY313: the first python3.13 that runs (PATH, then pyenv's 3.13 versions), or PY313=...
+VENV313 := .venv-ross3
+STAMP313 := $(VENV313)/.installed
+PY313 ?= $(shell for p in python3.13 $$(pyenv root 2>/dev/null || echo "$${PYENV_ROOT:-$$HOME/.pyenv}")/versions/3.13*/bin/python3.13; \
+	do "$$p" -c 'import sys; assert sys.version_info[:2] == (3, 13); print(sys.executable)' \
+	2>/dev/null && break; done)
 export MPLBACKEND ?= Agg
 
 .PHONY: install demo test bench lint clean
@@ -40,11 +48,24 @@ $(BENCHED): $(STAMP)
 	    "installing the other peers, numbalsoda is skipped"; \
 	  $(BIN)/python -m pip install --quiet -e ".[bench-no-fortran]"; fi
 
+$(STAMP313): pyproject.toml
+	test -x $(VENV313)/bin/python || "$(PY313)" -m venv $(VENV313)
+	$(VENV313)/bin/python -m pip install --quiet --upgrade pip
+	$(VENV313)/bin/python -m pip install --quiet -e ".[flexible]"
+	touch $(STAMP313)
+
+# bench_flexible runs whole in .venv-ross3 when it is there (REBDYN_ROSS3_PYTHON), the
+# rest in .venv; without Python 3.13 it runs in .venv, ROSS 2.3's simple Newmark only
 bench: $(PRIMED) $(BENCHED)
+	@py="$(PY313)"; if [ -z "$$py" ]; then echo "make bench: no Python 3.13 found (PATH," \
+	  "pyenv, or PY313=...): ROSS 3's robust Newmark is skipped"; \
+	elif $(MAKE) --no-print-directory $(STAMP313) PY313="$$py"; then \
+	  export REBDYN_ROSS3_PYTHON="$(CURDIR)/$(VENV313)/bin/python"; else \
+	  echo "make bench: $(VENV313) did not install: ROSS 3's robust Newmark is skipped"; fi; \
 	$(BIN)/python -m benchmarks
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 
 clean:
-	rm -rf $(VENV) demo-output .pytest_cache
+	rm -rf $(VENV) $(VENV313) demo-output .pytest_cache
