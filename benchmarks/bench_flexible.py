@@ -19,7 +19,9 @@ does not import."""
 
 from __future__ import annotations
 
+import contextlib
 import inspect
+import io
 import json
 import os
 import subprocess
@@ -49,6 +51,8 @@ ROSS_STEPS = {"simple": (4e-6, 2e-6, 1e-6), "robust": (1e-5, 5e-6, 2e-6, 1e-6)}
 #: same error to this fraction (the error is the reduction's, converged in the step)
 STEP_CONVERGED = 0.05
 ENV = "REBDYN_ROSS3_PYTHON"
+#: repeats of each rebdyn run (the best CPU time counts; a call takes 9-350 ms)
+REPEAT = 5
 
 
 def _systems():
@@ -126,9 +130,12 @@ def _ross_run(c, sysm, dt, repeat, newmark_type="simple", t_end=T_END):
 
     # ROSS 2.x has no newmark_type (its Newmark is the simple one): pass it only for robust
     kw = {"newmark_type": newmark_type} if newmark_type != "simple" else {}
-    wall, cpu, res = _timed(lambda: rot.run_time_response(
-        SPEED, F, t, method="newmark", add_to_RHS=add_to_rhs, K=rot.K0,
-        C=rot.C0 + ALPHA * rot.M0, **kw), repeat)
+    def call():
+        with contextlib.redirect_stdout(io.StringIO()):  # ROSS prints "Running direct method"
+            return rot.run_time_response(SPEED, F, t, method="newmark", add_to_RHS=add_to_rhs,
+                                         K=rot.K0, C=rot.C0 + ALPHA * rot.M0, **kw)
+
+    wall, cpu, res = _timed(call, repeat)
     node = sysm.rotor.disk_nodes[0]
     y = res.yout[-1]
     return (wall, cpu, np.array([y[6 * node], y[6 * node + 1]]),
@@ -162,7 +169,7 @@ def _ours(reds, full, xe, size, rows):
         for method, dt in runs:
             simulate(red, 1e-3, method=method, dt=dt, **kw)  # compile / warm
             wall, cpu, ds = _timed(lambda red=red, method=method, dt=dt: simulate(
-                red, T_END, method=method, dt=dt, every=100, **kw), 3)
+                red, T_END, method=method, dt=dt, every=100, **kw), REPEAT)
             err = float(np.linalg.norm(_disk_end(ds) - xe)) / size
             case = f"rebdyn {method} dt={ds.attrs['dt']:.3g} s, {model}"
             rows.append(_row(case, wall, cpu, err))
@@ -173,7 +180,7 @@ def _ours(reds, full, xe, size, rows):
         if abs(rk[0][2] - rk[1][2]) <= STEP_CONVERGED * rk[1][2]:
             cands.append(rk[0])
         if not unreduced:  # the fixed cost of a call (equilibrium, w_max, the Dataset)
-            wall, cpu, _ = _timed(lambda red=red, wr=wr: simulate(red, 10.0 / wr, **kw), 3)
+            wall, cpu, _ = _timed(lambda red=red, wr=wr: simulate(red, 10.0 / wr, **kw), REPEAT)
             rows.append({"benchmark": "flexible", "case": f"rebdyn set-up of one call, {nm} "
                          "modes (10 RK4 steps)", "value": wall * 1e3, "unit": "ms",
                          "cpu": f"{cpu * 1e3:.3g} ms"})

@@ -45,7 +45,7 @@ def import_ross():
         raise InputError(
             f"ROSS did not import ({type(exc).__name__}: {first}):"
             " a flexible rotor needs the 'flexible' extra (pip install 'rebdyn[flexible]', "
-            "ross-rotordynamics 2.x with plotly < 7 on Python 3.11)"
+            "ross-rotordynamics 2.x with plotly < 7 on Python < 3.13, 3.x on Python >= 3.13)"
         ) from None
     finally:
         sys.stdout.flush()

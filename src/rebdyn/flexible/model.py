@@ -1,7 +1,7 @@
 """The flexible rotor: finite-element matrices of a shaft with disks, from ROSS.
 
-ROSS (``ross-rotordynamics`` 2.x) assembles Timoshenko shaft elements and rigid
-disks with 6 DOFs per node ``[x, y, z, alpha, beta, theta]`` (global index
+ROSS (``ross-rotordynamics`` 2.3 on Python < 3.13, 3.1 on 3.13) assembles Timoshenko shaft
+elements and rigid disks with 6 DOFs per node ``[x, y, z, alpha, beta, theta]`` (global index
 ``6 node + local``); its rotor keeps the matrices without its bearings in the
 attributes ``M0``, ``K0``, ``C0``, ``G0`` (``docs/flexible.md``). The lateral
 DOFs ``[x, y, alpha, beta]`` do not couple to the axial and torsional ones in
@@ -111,7 +111,7 @@ class FlexibleRotor:
 def _lateral(rotor) -> np.ndarray:
     per = int(rotor.number_dof)
     if per not in (4, 6):
-        raise InputError(f"ROSS rotor with {per} DOFs per node is not supported: ROSS 2.x has 6")
+        raise InputError(f"ROSS rotor with {per} DOFs per node is not supported: ROSS has 6")
     nn = len(rotor.nodes_pos)
     local = LATERAL if per == 6 else (0, 1, 2, 3)
     return np.array([per * i + d for i in range(nn) for d in local], dtype=np.int64)
