@@ -150,15 +150,20 @@ def _row(case, wall, cpu, err, **extra):
 
 def _ours(reds, full, xe, size, rows):
     """rebdyn's runs: rows, and the candidates at matched accuracy as (wall, cpu, error,
-    case): RK4 at its default step converged in the step, Newmark on the unreduced model."""
+    case): RK4 at its default step and at its bound, each converged in the step, Newmark on
+    the unreduced model."""
     from rebdyn.flexible import simulate
+    from rebdyn.flexible.response import RK4_BOUND
 
     kw = {"speed": SPEED, "start": "zero"}
     cands = []
     for red, unreduced in [(r, False) for r in reds] + [(full, True)]:
         nm = len(red.red.modal_frequencies)
         wr = red.highest_frequency(red.static_equilibrium()[1], SPEED)
-        runs = [("rk4", None), ("rk4", 0.25 / wr)]
+        # RK4 at its default step (h w_max = 1), a quarter of it (the convergence check) and
+        # at rebdyn's documented bound h w_max = RK4_BOUND (a user's `dt`; it counts only
+        # when its error is that of the quarter step to STEP_CONVERGED, as the default's)
+        runs = [("rk4", None), ("rk4", 0.25 / wr), ("rk4", RK4_BOUND / wr)]
         if unreduced:
             runs += [("newmark", dt) for dt in FULL_NEWMARK_STEPS]
         elif red is reds[0] or red is reds[1]:
@@ -177,8 +182,9 @@ def _ours(reds, full, xe, size, rows):
                 rk.append((wall, cpu, err, case))
             elif unreduced:
                 cands.append((wall, cpu, err, case))
-        if abs(rk[0][2] - rk[1][2]) <= STEP_CONVERGED * rk[1][2]:
-            cands.append(rk[0])
+        for run in (rk[0], rk[2]):
+            if abs(run[2] - rk[1][2]) <= STEP_CONVERGED * rk[1][2]:
+                cands.append(run)
         if not unreduced:  # the fixed cost of a call (equilibrium, w_max, the Dataset)
             wall, cpu, _ = _timed(lambda red=red, wr=wr: simulate(red, 10.0 / wr, **kw), REPEAT)
             rows.append({"benchmark": "flexible", "case": f"rebdyn set-up of one call, {nm} "
