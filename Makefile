@@ -20,7 +20,7 @@ PY313 ?= $(shell for p in python3.13 $$(pyenv root 2>/dev/null || echo "$${PYENV
 	2>/dev/null && break; done)
 export MPLBACKEND ?= Agg
 
-.PHONY: install demo test bench lint clean
+.PHONY: install demo test bench ross3-env lint clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -55,14 +55,17 @@ $(STAMP313): pyproject.toml
 	touch $(STAMP313)
 
 # bench_flexible runs whole in .venv-ross3 when it is there (REBDYN_ROSS3_PYTHON), the
-# rest in .venv; without Python 3.13 it runs in .venv, ROSS 2.3's simple Newmark only
-bench: $(PRIMED) $(BENCHED)
-	@py="$(PY313)"; if [ -z "$$py" ]; then echo "make bench: no Python 3.13 found (PATH," \
+# rest in .venv; without Python 3.13 it runs in .venv, ROSS 2.3's simple Newmark only.
+# ross3-env's only recursive line is the sub-make, so `make -n bench` stays a dry run.
+ross3-env:
+	@if [ -z "$(PY313)" ]; then echo "make bench: no Python 3.13 found (PATH," \
 	  "pyenv, or PY313=...): ROSS 3's robust Newmark is skipped"; \
-	elif $(MAKE) --no-print-directory $(STAMP313) PY313="$$py"; then \
-	  export REBDYN_ROSS3_PYTHON="$(CURDIR)/$(VENV313)/bin/python"; else \
-	  echo "make bench: $(VENV313) did not install: ROSS 3's robust Newmark is skipped"; fi; \
-	$(BIN)/python -m benchmarks
+	else $(MAKE) --no-print-directory $(STAMP313) || { rm -f $(STAMP313); \
+	  echo "make bench: $(VENV313) did not install: ROSS 3's robust Newmark is skipped"; }; fi
+
+bench: $(PRIMED) $(BENCHED) ross3-env
+	@if [ -f $(STAMP313) ]; then export REBDYN_ROSS3_PYTHON="$(CURDIR)/$(VENV313)/bin/python"; \
+	fi; $(BIN)/python -m benchmarks
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
