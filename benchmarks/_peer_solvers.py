@@ -30,16 +30,17 @@ MAX_STEPS = 10**8
 ENTRIES = {"dopri5": dopri5_entry, "dop853": dop853_entry}
 
 
-def rebdyn_loop(method, cb, x0, ts):
+def rebdyn_loop(method, cb, x0, ts, entries=None):
     """rebdyn's compiled loop ``method`` for the callbacks' model (kind 1, force ``cb.fm``,
     ``cb.n`` coordinates) as ``f(x0, t_end, t_save, rtol, atol, max_steps, par, out)``:
-    the machine code of its model id, called directly (``rebdyn.integrate._common.specialised``)."""
+    the machine code of its model id, called directly (``rebdyn.integrate._common.specialised``);
+    ``entries`` ``{method: entry}`` in place of rebdyn's (:data:`ENTRIES`)."""
     mid = encode(eq.KIND_SINGLE, cb.fm, 1, cb.n)
     n2 = 2 * cb.n
     out = (np.zeros((ts.size, n2)), np.zeros((ts.size, cb.n)), np.zeros((ts.size, cb.n)),
            np.zeros(n2))
-    fn, _ = specialised(ENTRIES[method], (mid, x0, float(ts[-1]), ts, 1e-6, np.ones(n2), 1,
-                                          cb.par, out))
+    args = (mid, x0, float(ts[-1]), ts, 1e-6, np.ones(n2), 1, cb.par, out)
+    fn, _ = specialised((entries or ENTRIES)[method], args)
 
     def loop(x0, t_end, t_save, rtol, atol, max_steps, par, out):
         return fn(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out)

@@ -1,5 +1,7 @@
-"""Where rebdyn's DOPRI5 / DOP853 loops spend their time: copies with one
-change each (:mod:`benchmarks._loop_variants`) against rebdyn's own loop.
+"""Where rebdyn's DOPRI5 / DOP853 loops spend their time: rebdyn's loop against
+main's loop before the literal stage sums (:mod:`benchmarks._loop_old`) and
+against copies with one change each (:mod:`benchmarks._loop_variants`; all of
+them only with ``BENCH_LOOPS_COPIES=1``: each copy compiles its own loop).
 
 The case, start and grid of ``bench_peers`` (paper case, planar,
 ``restoring``, 0.5 s from a start on the attractor). Each copy runs at the
@@ -13,6 +15,7 @@ over the reference states, against the loop's time.
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 import warnings
@@ -21,7 +24,7 @@ import numpy as np
 from numba.core.errors import NumbaPerformanceWarning
 
 from ._peer_rhs import rhs_loop
-from ._peer_solvers import rebdyn_loop
+from ._peer_solvers import ENTRIES, rebdyn_loop
 from .bench_peers import setup
 
 RTOL = {"dopri5": 1e-8, "dop853": 1e-9}
@@ -36,17 +39,26 @@ def _outs(ts, n):
 def run() -> list[dict]:
     warnings.filterwarnings("ignore", category=NumbaPerformanceWarning,
                             message=r"(?s).*no transformation for parallel execution")
-    from ._loop_literal import LITERAL
+    from ._loop_old import OLD_ENTRIES
     from ._loop_variants import VARIANTS
 
+    copies = dict(VARIANTS)
+    if os.environ.get("BENCH_LOOPS_COPIES") == "1":
+        from ._loop_literal import LITERAL
+
+        copies.update(LITERAL)
+    else:  # the unchanged copy only: it counts the evaluations
+        copies = {key: f for key, f in copies.items() if key[1] == "copy"}
     s, cb, x0, ts, atol_of = setup()
     rows = []
     loop_rhs = rhs_loop(cb.fm, cb.n)
     for method in ("dopri5", "dop853"):
         rtol = RTOL[method]
         args = (x0, float(ts[-1]), ts, rtol, atol_of(rtol), 10**8, cb.par)
-        entries = {"rebdyn loop": rebdyn_loop(method, cb, x0, ts)}
-        entries.update({v: f for (m, v), f in {**VARIANTS, **LITERAL}.items() if m == method})
+        entries = {"rebdyn loop": rebdyn_loop(method, cb, x0, ts),
+                   "main's loop (2ac2f29)": rebdyn_loop(method, cb, x0, ts,
+                                                        {**ENTRIES, **OLD_ENTRIES})}
+        entries.update({v: f for (m, v), f in copies.items() if m == method})
         want = _outs(ts, cb.n)
         status, *_ = entries["rebdyn loop"](*args, want)
         nev = None

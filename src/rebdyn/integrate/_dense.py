@@ -11,9 +11,22 @@ import math
 import numpy as np
 from numba import njit
 
+from ._common import LOOP_OPTIONS
 from .model import model_record, model_rhs, model_state_size
 
-__all__ = ["save_point", "initial_step"]
+__all__ = ["ENTRY_OPTIONS", "save_point", "initial_step"]
+
+#: Options of the DOPRI5 and DOP853 entries: :data:`LOOP_OPTIONS` and
+#: ``error_model="numpy"``, so that a float division in the loops' own arithmetic
+#: carries no zero-divisor check and branch (the same bits; 5-6 % of the DOP853 loop,
+#: docs/dynamics.md). Every divisor there is nonzero or guarded: ``sk = atol + rtol
+#: max(|y|, |y1|)`` with ``atol > 0`` (``Adaptive``, ``System.tolerance_vector``), the
+#: step ``h > 1e-14 |t| >= 0`` (smaller stops the loop, status 4), the controller's
+#: factors (>= 0.1 or 1/6 for an accepted step, > 1 for a rejected one), DOP853's
+#: ``N (err5^2 + 0.01 err3^2)`` (1 where it is 0), and HINIT's ``dnf`` and ``der12``
+#: (thresholds); its ``h`` is > 0 for ``t_end > 0``. The model's kernels keep
+#: Python's checks (:mod:`rebdyn.integrate.model`: their overloads set ``error_model``).
+ENTRY_OPTIONS = dict(LOOP_OPTIONS, error_model="numpy")
 
 
 @njit(cache=True, inline="always")

@@ -19,7 +19,6 @@ from numba import literally, njit
 from ..system import Packed, System
 from . import Adaptive, SaveAt
 from ._common import (
-    LOOP_OPTIONS,
     Raw,
     atol_vector,
     failure,
@@ -28,7 +27,8 @@ from ._common import (
     specialised,
     watched,
 )
-from ._dense import initial_step, save_point
+from ._dense import ENTRY_OPTIONS, initial_step, save_point
+from ._sums import dopri5_dense, dopri5_err, dopri5_stage
 from .model import (
     borrowed,
     keep_alive,
@@ -121,19 +121,14 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
             h = t_end - t
         for st in range(1, 7):
             for i in range(n2):
-                acc = 0.0
-                for j in range(st):
-                    acc += _A[st, j] * k[j, i]
-                yt[i] = y[i] + h * acc
+                yt[i] = y[i] + h * dopri5_stage(st, k, i)
             model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
             for i in range(n2):
                 k[st, i] = kst[i]
         # yt now holds the 5th-order solution, k[6] its derivative (FSAL)
         err = 0.0
         for i in range(n2):
-            e = 0.0
-            for j in range(7):
-                e += _E[j] * k[j, i]
+            e = dopri5_err(k, i)
             sk = atol[i] + rtol * max(abs(y[i]), abs(yt[i]))
             err += (h * e / sk) ** 2
         err = math.sqrt(err / n2)
@@ -157,9 +152,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                 ydiff = yt[i] - y[i]
                 bspl = h * k[0, i] - ydiff
                 r4 = ydiff - h * k[6, i] - bspl
-                r5 = 0.0
-                for j in range(7):
-                    r5 += _D[j] * k[j, i]
+                r5 = dopri5_dense(k, i)
                 ys[i] = y[i] + th * (ydiff + th1 * (bspl + th * (r4 + th1 * h * r5)))
             save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
             isave += 1
@@ -183,7 +176,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
     return 0, t, nacc, nrej, isave
 
 
-@njit(**LOOP_OPTIONS)
+@njit(**ENTRY_OPTIONS)
 def dopri5_entry(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
     """The compiled DOPRI5 loop, one machine-code version per model id ``mid``."""
     literally(mid)

@@ -47,7 +47,6 @@ from ..system import Packed, System
 from . import Adaptive, SaveAt
 from . import dop853_tableau as _dc
 from ._common import (
-    LOOP_OPTIONS,
     Raw,
     atol_vector,
     failure,
@@ -56,7 +55,8 @@ from ._common import (
     specialised,
     watched,
 )
-from ._dense import initial_step, save_point
+from ._dense import ENTRY_OPTIONS, initial_step, save_point
+from ._sums import dop853_b, dop853_dense, dop853_e3, dop853_e5, dop853_stage
 from .model import (
     borrowed,
     keep_alive,
@@ -161,10 +161,7 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
         st = 1
         while st < nst:
             for i in range(n2):
-                acc = 0.0
-                for j in range(st):
-                    acc += _A[st, j] * k[j, i]
-                yt[i] = y[i] + h * acc
+                yt[i] = y[i] + h * dop853_stage(st, k, i)
             model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
             for i in range(n2):
                 k[st, i] = kst[i]
@@ -172,14 +169,9 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                 err5 = 0.0
                 err3 = 0.0
                 for i in range(n2):
-                    s8 = 0.0
-                    e5 = 0.0
-                    e3 = 0.0
-                    for j in range(_NS):
-                        s8 += _B[j] * k[j, i]
-                        e5 += _E5[j] * k[j, i]
-                        e3 += _E3[j] * k[j, i]
-                    y1[i] = y[i] + h * s8
+                    y1[i] = y[i] + h * dop853_b(k, i)
+                    e5 = dop853_e5(k, i)
+                    e3 = dop853_e3(k, i)
                     sk = atol[i] + rtol * max(abs(y[i]), abs(y1[i]))
                     err5 += (e5 / sk) ** 2
                     err3 += (e3 / sk) ** 2
@@ -210,10 +202,7 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                 cont[1, i] = bspl
                 cont[2, i] = ydiff - h * k[_NS, i] - bspl
                 for r in range(4):
-                    acc = 0.0
-                    for j in range(_NX):
-                        acc += _D[r, j] * k[j, i]
-                    cont[3 + r, i] = h * acc
+                    cont[3 + r, i] = h * dop853_dense(r, k, i)
             while isave < nsave and t_save[isave] <= t_new:
                 s = (t_save[isave] - t) / h
                 s1 = 1.0 - s
@@ -242,7 +231,7 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
     return 0, t, nacc, nrej, isave
 
 
-@njit(**LOOP_OPTIONS)
+@njit(**ENTRY_OPTIONS)
 def dop853_entry(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
     """The compiled DOP853 loop, one machine-code version per model id ``mid``."""
     literally(mid)

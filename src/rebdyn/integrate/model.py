@@ -140,8 +140,11 @@ def kernels(mid: int) -> Kernels:
 
 #: The overloads' impls are compiled as functions of their own, which LLVM inlines into
 #: the loop (``alwaysinline``): Numba's IR-level ``inline="always"`` here made a cold
-#: compile of a loop 3-7x main's (``docs/core.md``, "Compile time").
-_FORCE = {"forceinline": True}
+#: compile of a loop 3-7x main's (``docs/core.md``, "Compile time"). ``error_model``
+#: "python" stated, so that the kernels keep their zero-division checks inside the
+#: adaptive entries, which drop them for the loops' own arithmetic (Numba would
+#: otherwise pass the entry's ``error_model="numpy"`` on to them).
+_FORCE = {"forceinline": True, "error_model": "python"}
 
 
 def _literal(mid) -> int | None:
