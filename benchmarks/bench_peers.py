@@ -11,14 +11,20 @@ quasi-static start), states on a common grid of 32 points per revolution:
   bit to rebdyn's own call at a few states before anything is timed;
 - **matched accuracy**: the error is max |uy - uy_ref| on the grid, the
   reference rebdyn's DOP853 at rtol 1e-12. For each target error, each
-  solver runs at the loosest rtol of a quarter-decade ladder whose error, and
-  that of the next tighter rung, are within the target (the error of the
-  chosen rung is printed beside it); atol is rebdyn's vector (rtol x half the
+  solver's rung is the loosest rtol of a quarter-decade ladder whose error,
+  and that of the next tighter rung, are within the target; the rung before
+  it (one quarter decade looser) then misses the target, so the two bracket
+  it. Both are timed, and each solver's cost *at the target* is interpolated
+  log-log between them: ``log t = log t_a + (log T - log e_a) / (log e_b - log
+  e_a) (log t_b - log t_a)`` (``a`` the looser rung, error ``e_a > T >= e_b``),
+  the same rule for every solver, so that the ladder's spacing (7-12 % of cost
+  per rung) decides no ratio; atol is rebdyn's vector (rtol x half the
   clearance, x ws for the velocities), numbalsoda's scalar the smallest of it;
 - **wall time** of one integration call of each (rebdyn: the compiled loop
   itself, as the peers' compiled entries; SciPy: ``solve_ivp`` with the
   compiled right-hand side), interleaved repetitions, median and the spread
-  (min-max), and rebdyn / peer ratios of the medians (> 1: rebdyn slower);
+  (min-max) at the within-target rung, the interpolated median at the target,
+  and rebdyn / peer ratios of the interpolated medians (> 1: rebdyn slower);
 - ``count``: rebdyn's attempted steps, SciPy's ``nfev``, CyRK's
   ``steps_taken`` (numbalsoda reports none); ``evals``: right-hand-side
   evaluations, counted, and the median wall time per evaluation;
@@ -147,41 +153,58 @@ def run() -> list[dict]:
                 print(f"  {name}: no rtol down to {rungs[-1]:.0e} within {target:.0e}", flush=True)
                 continue
             chosen[name] = k
-        times = {name: [] for name in chosen}
+        runs = [(name, j) for name, k in chosen.items() for j in (k - 1, k) if j >= 0]
+        times = {key: [] for key in runs}
         for r in range(ROUNDS):
-            for name, k in chosen.items():
+            for name, j in runs:
                 if name.startswith("SciPy") and r >= SCIPY_ROUNDS:
                     continue
-                times[name].append(_timed(solvers[name], rungs[k]))
-        evals = {name: solvers[name](rungs[k], counting=True)[1] for name, k in chosen.items()}
+                times[name, j].append(_timed(solvers[name], rungs[j]))
+        evals = {(name, j): solvers[name](rungs[j], counting=True)[1] for name, j in runs}
         rows += _rows(target, chosen, times, caches, rungs, evals)
     return rows
 
 
+def at_target(target, e_a, v_a, e_b, v_b):
+    """``v`` at the error ``target`` on the log-log line through ``(e_a, v_a)`` and
+    ``(e_b, v_b)``, the looser and the tighter rung (``e_a > target >= e_b``)."""
+    if not e_a > target >= e_b > 0:
+        raise ValueError(f"errors {e_a:.3g}, {e_b:.3g} do not bracket the target {target:.3g}")
+    w = math.log(target / e_a) / math.log(e_b / e_a)
+    return math.exp(math.log(v_a) + w * (math.log(v_b) - math.log(v_a)))
+
+
 def _rows(target, chosen, times, caches, rungs, evals):
     rows = []
-    med = {name: statistics.median(v) for name, v in times.items()}
-    best853 = min(times.get(BASE[1], [math.nan]))
+    med = {key: statistics.median(v) for key, v in times.items()}
+    cost, nev = {}, {}
+    for name, k in chosen.items():
+        e_a, e_b = caches[name][k - 1][0], caches[name][k][0]
+        cost[name] = at_target(target, e_a, med[name, k - 1], e_b, med[name, k])
+        nev[name] = at_target(target, e_a, evals[name, k - 1], e_b, evals[name, k])
     print(f"  matched uy error <= {target:.0e} m, wall ms per {T_END} s simulated "
-          f"(median [min-max] over {ROUNDS} interleaved rounds, SciPy {SCIPY_ROUNDS}):", flush=True)
-    print(f"    {'solver':<18} {'rtol':>8} {'err uy':>9} {'steps':>8} {'median':>9} "
-          f"{'spread':>17} {'evals':>8} {'ns/eval':>7} {'DOPRI5/it':>9} {'DOP853/it':>9}")
+          f"(median [min-max] over {ROUNDS} interleaved rounds, SciPy {SCIPY_ROUNDS}; "
+          "'at target': log-log between the bracketing rungs):", flush=True)
+    print(f"    {'solver':<18} {'rtol':>8} {'err uy':>9} {'looser':>9} {'median':>8} "
+          f"{'spread':>13} {'evals':>7} {'at target':>9} {'evals':>7} {'ns/eval':>7} "
+          f"{'DOPRI5/it':>9} {'DOP853/it':>9}")
     for name, k in chosen.items():
         err, steps = caches[name][k]
-        v = times[name]
-        ratios = [med[b] / med[name] if b in med else float("nan") for b in BASE]
-        count = str(steps) if steps >= 0 else "-"
-        print(f"    {name:<18} {rungs[k]:8.2g} {err:9.2e} {count:>8} {med[name] * 1e3:9.1f} "
-              f"{min(v) * 1e3:8.1f}-{max(v) * 1e3:<8.1f} {evals[name]:8d} "
-              f"{med[name] / evals[name] * 1e9:7.0f} {ratios[0]:9.3f} {ratios[1]:9.3f}")
+        v = times[name, k]
+        ratios = [cost[b] / cost[name] if b in cost else float("nan") for b in BASE]
+        print(f"    {name:<18} {rungs[k]:8.2g} {err:9.2e} {caches[name][k - 1][0]:9.2e} "
+              f"{med[name, k] * 1e3:8.1f} {min(v) * 1e3:6.1f}-{max(v) * 1e3:<6.1f} "
+              f"{evals[name, k]:7d} {cost[name] * 1e3:9.1f} {nev[name]:7.0f} "
+              f"{cost[name] / nev[name] * 1e9:7.0f} {ratios[0]:9.3f} {ratios[1]:9.3f}")
         rows.append({"benchmark": "peers",
-                     "case": f"{name}, 0.5 s paper case, uy error <= {target:.0e} m",
-                     "value": med[name] * 1e3, "unit": "ms", "rtol": f"{rungs[k]:.2g}",
-                     "err_uy_m": f"{err:.2e}", "steps": steps,
+                     "case": f"{name}, 0.5 s paper case, uy error {target:.0e} m (interpolated)",
+                     "value": cost[name] * 1e3, "unit": "ms", "rtol": f"{rungs[k]:.2g}",
+                     "err_uy_m": f"{err:.2e}", "looser_err_uy_m": f"{caches[name][k - 1][0]:.2e}",
+                     "steps": steps, "rung_ms": f"{med[name, k] * 1e3:.1f}",
                      "spread_ms": f"{min(v) * 1e3:.1f}-{max(v) * 1e3:.1f}",
-                     "evaluations": evals[name],
-                     "ns_per_evaluation": f"{med[name] / evals[name] * 1e9:.0f}",
-                     "rebdyn_DOP853_over_it_best": f"{best853 / min(v):.3f}",
+                     "looser_ms": f"{med[name, k - 1] * 1e3:.1f}",
+                     "evaluations": f"{nev[name]:.0f}",
+                     "ns_per_evaluation": f"{cost[name] / nev[name] * 1e9:.0f}",
                      "rebdyn_DOPRI5_over_it": f"{ratios[0]:.3f}",
                      "rebdyn_DOP853_over_it": f"{ratios[1]:.3f}"})
     return rows

@@ -21,21 +21,38 @@ def test_the_module_is_what_the_generator_writes():
 
 @njit
 def _literal(k, i):
-    """Every literal sum at column ``i``, in a fixed order (written into an array:
-    Numba's rewrite of ``np.array(list)`` keeps only the last loop's appends)."""
+    """Every literal sum at column ``i``, in a fixed order (the stage sums through
+    ``yt = 0 + 1 * sum``; written into an array: Numba's rewrite of ``np.array(list)``
+    keeps only the last loop's appends)."""
     out = np.empty(30)
+    n = k.shape[1]
+    zero = np.zeros(n)
+    yt = np.empty(n)
     for s in range(1, 7):
-        out[s - 1] = _sums.dopri5_stage(s, k, i)
+        _sums.dopri5_stage(s, n, 1.0, zero, k, yt)
+        out[s - 1] = yt[i]
     out[6] = _sums.dopri5_err(k, i)
     out[7] = _sums.dopri5_dense(k, i)
     for s in range(1, 16):
-        out[7 + s] = _sums.dop853_stage(s, k, i)
+        _sums.dop853_stage(s, n, 1.0, zero, k, yt)
+        out[7 + s] = yt[i]
     out[23] = _sums.dop853_b(k, i)
     out[24] = _sums.dop853_e5(k, i)
     out[25] = _sums.dop853_e3(k, i)
     for r in range(4):
         out[26 + r] = _sums.dop853_dense(r, k, i)
     return out
+
+
+@njit
+def _stage_args(st, h, y, k, method):
+    """``yt`` of one stage from the generated function, ``method`` 5 or 8."""
+    yt = np.empty(y.shape[0])
+    if method == 5:
+        _sums.dopri5_stage(st, y.shape[0], h, y, k, yt)
+    else:
+        _sums.dop853_stage(st, y.shape[0], h, y, k, yt)
+    return yt
 
 
 def _rows():
@@ -75,3 +92,16 @@ def test_a_stage_sum_is_the_tableau_row_on_unit_vectors():
         got = _literal(k, 0)
         want = [float(w[j]) if j < len(w) else 0.0 for w in rows]
         assert got.tolist() == want
+
+
+@settings(max_examples=100, deadline=None)
+@given(arrays(np.float64, (16, 4), elements=_FINITE), arrays(np.float64, 4, elements=_FINITE),
+       st.floats(1e-9, 1.0), st.sampled_from([5, 8]), st.data())
+def test_stage_arguments_are_the_loops_former_ones_bit_for_bit(k, y, h, method, data):
+    # the loops' former ``acc = 0.0; acc += A[st, j] * k[j, i]; yt[i] = y[i] + h * acc``
+    A = a5._A if method == 5 else np.asarray(t8.A)
+    st_ = data.draw(st.integers(1, 6 if method == 5 else 15))
+    want = np.array([y[i] + h * _full(np.ascontiguousarray(A[st_, :st_]), k, i)
+                     for i in range(4)])
+    got = _stage_args(st_, h, y, k, method)
+    assert np.array_equal(got.view(np.int64), want.view(np.int64)), (got, want)

@@ -17,6 +17,7 @@ while the compiler sees each weight as a constant and no loop over ``j``
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -47,9 +48,9 @@ def _terms(weights) -> list[str]:
     return out
 
 
-def _expr(weights, indent: int) -> list[str]:
-    """``return (0.0 + ...)`` wrapped at 99 columns."""
-    lines, cur = [], " " * indent + "return (0.0"
+def _expr(weights, indent: int, lead: str = "return ") -> list[str]:
+    """``{lead}(0.0 + ...)`` wrapped at 99 columns."""
+    lines, cur = [], " " * indent + lead + "(0.0"
     for t in _terms(weights):
         if len(cur) + 1 + len(t) > 98:
             lines.append(cur)
@@ -60,18 +61,37 @@ def _expr(weights, indent: int) -> list[str]:
     return lines
 
 
+def _doc(doc: str) -> list[str]:
+    """A docstring at indent 4, wrapped at 99 columns."""
+    lines = textwrap.wrap(f'"""{doc}"""', 95, initial_indent="    ", subsequent_indent="    ")
+    return lines
+
+
 def _single(name: str, weights, doc: str) -> list[str]:
     return ["", "", "@njit(cache=True, inline=\"always\")", f"def {name}(k, i):",
-            f'    """{doc}"""', *_expr(weights, 4)]
+            *_doc(doc), *_expr(weights, 4)]
 
 
 def _branches(name: str, arg: str, rows: dict, doc: str) -> list[str]:
     out = ["", "", "@njit(cache=True, inline=\"always\")", f"def {name}({arg}, k, i):",
-           f'    """{doc}"""']
+           *_doc(doc)]
     for r, w in rows.items():
         out.append(f"    if {arg} == {r}:")
         out += _expr(w, 8)
     out.append("    return 0.0")
+    return out
+
+
+def _stages(name: str, rows: dict, doc: str) -> list[str]:
+    """``yt[i] = y[i] + h * (stage sum)`` for ``i < n``: one branch on the stage, then
+    the loop over the states (of constant length ``n`` in the loops: it unrolls)."""
+    out = ["", "", "@njit(cache=True, inline=\"always\")", f"def {name}(st, n, h, y, k, yt):",
+           *_doc(doc)]
+    for r, w in rows.items():
+        out.append(f"    if st == {r}:")
+        out.append("        for i in range(n):")
+        out += _expr(w, 12, "yt[i] = y[i] + h * ")
+        out.append("        return")
     return out
 
 
@@ -82,14 +102,14 @@ def source() -> str:
 
     A8 = np.asarray(t8.A)
     lines = [_HEAD.rstrip("\n")]
-    lines += _branches("dopri5_stage", "st", {st: a5._A[st, :st] for st in range(1, 7)},
-                       "DOPRI5: ``sum_j A[st, j] k[j, i]``, stages ``st`` = 1..6 "
-                       "(row 6: the 5th-order weights).")
+    lines += _stages("dopri5_stage", {st: a5._A[st, :st] for st in range(1, 7)},
+                     "DOPRI5: ``yt = y + h sum_j A[st, j] k[j]`` over ``n`` states, stages "
+                     "``st`` = 1..6 (row 6: the 5th-order weights).")
     lines += _single("dopri5_err", a5._E, "DOPRI5: ``sum_j E[j] k[j, i]`` (error weights).")
     lines += _single("dopri5_dense", a5._D, "DOPRI5: ``sum_j D[j] k[j, i]`` (dense output).")
-    lines += _branches("dop853_stage", "st", {st: A8[st, :st] for st in range(1, 16)},
-                       "DOP853: ``sum_j A[st, j] k[j, i]``, stages ``st`` = 1..15 "
-                       "(row 12: the weights b).")
+    lines += _stages("dop853_stage", {st: A8[st, :st] for st in range(1, 16)},
+                     "DOP853: ``yt = y + h sum_j A[st, j] k[j]`` over ``n`` states, stages "
+                     "``st`` = 1..15 (row 12: the weights b).")
     lines += _single("dop853_b", t8.B, "DOP853: ``sum_j b[j] k[j, i]`` (8th order, 12 stages).")
     lines += _single("dop853_e5", np.asarray(t8.E5)[:12],
                      "DOP853: ``sum_j E5[j] k[j, i]`` (5th-order error, 12 stages).")

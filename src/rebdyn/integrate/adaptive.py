@@ -120,8 +120,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
         if last:
             h = t_end - t
         for st in range(1, 7):
-            for i in range(n2):
-                yt[i] = y[i] + h * dopri5_stage(st, k, i)
+            dopri5_stage(st, n2, h, y, k, yt)
             model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
             for i in range(n2):
                 k[st, i] = kst[i]

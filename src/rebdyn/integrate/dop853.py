@@ -160,8 +160,7 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
         nst = _NS
         st = 1
         while st < nst:
-            for i in range(n2):
-                yt[i] = y[i] + h * dop853_stage(st, k, i)
+            dop853_stage(st, n2, h, y, k, yt)
             model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
             for i in range(n2):
                 k[st, i] = kst[i]
