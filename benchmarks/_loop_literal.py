@@ -3,7 +3,9 @@ into the code: every stage sum, error and dense-output sum a literal
 expression over the nonzero coefficients, in the loop's own order (``0.0 +
 a_1 k_1 + a_2 k_2 + ...``, so the same bits), as Hairer's Fortran DOP853 and
 CyRK's C++ write them. Generated from the copies' source at import (not
-cached: compiled on first use).
+cached: compiled on first use). Since then rebdyn's loops have this form
+themselves (``rebdyn.integrate._sums``; ``benchmarks._loop_old`` keeps the
+loops before it).
 """
 
 from __future__ import annotations
