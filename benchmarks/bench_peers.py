@@ -152,6 +152,10 @@ def run() -> list[dict]:
             if k is None:
                 print(f"  {name}: no rtol down to {rungs[-1]:.0e} within {target:.0e}", flush=True)
                 continue
+            if k == 0:  # no looser rung to interpolate from
+                print(f"  {name}: within {target:.0e} at the loosest rung, {rungs[0]:.0e}",
+                      flush=True)
+                continue
             chosen[name] = k
         runs = [(name, j) for name, k in chosen.items() for j in (k - 1, k) if j >= 0]
         times = {key: [] for key in runs}
