@@ -145,10 +145,11 @@ def _uncached(entry):
     elsewhere (a user's script, a test): its loops are compiled in each process."""
     twin = _UNCACHED.get(entry)
     if twin is None:
-        from numba import njit
+        from numba import jit
 
+        # jit, not njit: the options hold nopython=True, which njit warns it ignores
         opts = {k: v for k, v in entry.targetoptions.items() if k != "cache"}
-        twin = _UNCACHED[entry] = njit(**opts)(entry.py_func)
+        twin = _UNCACHED[entry] = jit(**opts)(entry.py_func)
     return twin
 
 
