@@ -114,18 +114,19 @@ def _ross_run(c, sysm, dt, repeat, newmark_type="simple", t_end=T_END):
         a = u.amount * SPEED ** 2
         F[:, 6 * u.node] += a * np.cos(SPEED * t + u.angle)
         F[:, 6 * u.node + 1] += a * np.sin(SPEED * t + u.angle)
-    sup = [(s.bearing, s.cage_angle, 6 * s.node) for s in sysm.supports]
-    lat = np.array([0, 1, 3, 4])
+    lat = np.array([0, 1, 3, 4])  # x, y, alpha, beta of a ROSS node = ux, uy, theta_x, theta_y
+    # each support's global ROSS indices once, not per call: the callback's own overhead is
+    # counted in ROSS's time (building them per call doubled the callback's cost)
+    sup = [(s.bearing, s.cage_angle, 6 * s.node + lat) for s in sysm.supports]
 
     def add_to_rhs(step, time_step=None, disp_resp=None, velc_resp=None, accl_resp=None,
                    args=None):
         f = np.zeros(n)
         th = SPEED * step * dt
-        for b, phi0, k in sup:
+        for b, phi0, idx in sup:
             u5 = np.zeros(5)
-            u5[lat] = disp_resp[k + np.array([0, 1, 3, 4])]
-            W = b.reaction(u5, phi0 + b.cage_ratio * th)
-            f[k + np.array([0, 1, 3, 4])] -= W[lat]
+            u5[lat] = disp_resp[idx]
+            f[idx] -= b.reaction(u5, phi0 + b.cage_ratio * th)[lat]
         return f
 
     # ROSS 2.x has no newmark_type (its Newmark is the simple one): pass it only for robust
