@@ -1,5 +1,6 @@
-"""The built-in flexible-rotor case at a constant speed: rebdyn's compiled RK4 and Newmark on
-Craig-Bampton models and on the unreduced model against ROSS's own Newmark
+"""The built-in flexible-rotor case at a constant speed: rebdyn's compiled RK4, central
+difference and Newmark on Craig-Bampton models and on the unreduced model against ROSS's own
+Newmark
 (``run_time_response(method="newmark")`` with an ``add_to_RHS`` callback returning the same
 rebdyn bearing forces) on its full model, in both of ROSS's modes where the installed ROSS
 has them: ``simple`` (ROSS 2.x's only one: the force from the previous step) and, from
@@ -40,16 +41,12 @@ ALPHA = 30.0  # 1/s, Rayleigh mass damping (2 % at 750 rad/s; stiffness damping 
 #: cut-offs of the reduced models, rad/s, and their fixed-interface modes: 8 (the built-in
 #: case's), 16 (up to 79 357 rad/s), 20 and 24 (up to 179 484 rad/s) of the 28
 CUTOFFS = (20000.0, 80000.0, 160000.0, 250000.0)
-#: rebdyn's Newmark steps, s: on the first two reduced models (shown, never matched: their
-#: step error can cancel the reduction's) and on the unreduced model (matched)
+#: rebdyn's Newmark steps, s: on the first two reduced models and on the unreduced model
 NEWMARK_STEPS = (1e-5, 5e-6)
 FULL_NEWMARK_STEPS = (1e-5, 5e-6, 4e-6, 2e-6)
 #: ROSS's steps, s, per mode: each mode's error falls with the step (first order: ROSS starts
 #: at y'' = 0; the simple mode's force also lags a step)
 ROSS_STEPS = {"simple": (4e-6, 2e-6, 1e-6), "robust": (1e-5, 5e-6, 2e-6, 1e-6)}
-#: a rebdyn RK4 run counts at matched accuracy only when a quarter of its step gives the
-#: same error to this fraction (the error is the reduction's, converged in the step)
-STEP_CONVERGED = 0.05
 ENV = "REBDYN_ROSS3_PYTHON"
 #: repeats of each rebdyn run (the best CPU time counts; a call takes 9-350 ms)
 REPEAT = 5
@@ -149,43 +146,53 @@ def _row(case, wall, cpu, err, **extra):
             **extra}
 
 
+def error_bound(end, conv_end, conv_err, xe, size):
+    """The error a rebdyn run counts with at matched accuracy: its model's own error
+    ``conv_err`` (the model's step-converged run ``conv_end`` against the reference ``xe``)
+    plus its step error (its distance from ``conv_end``), over ``size``. By the triangle
+    inequality it is at least the run's measured error, so a step error that happens to
+    cancel the reduction's cannot make a run look more accurate than its model and its step
+    are."""
+    return conv_err + float(np.linalg.norm(np.asarray(end) - conv_end)) / size
+
+
 def _ours(reds, full, xe, size, rows):
-    """rebdyn's runs: rows, and the candidates at matched accuracy as (wall, cpu, error,
-    case): RK4 at its default step and at its bound, each converged in the step, Newmark on
-    the unreduced model."""
+    """rebdyn's runs: rows, and the candidates at matched accuracy as (wall, cpu, error
+    bound, case): every run of every model, RK4 and the central difference at their default
+    steps and at their bounds, Newmark at fixed steps, each counted with
+    :func:`error_bound` against its model's RK4 run at a quarter of the default step."""
     from rebdyn.flexible import simulate
-    from rebdyn.flexible.response import RK4_BOUND
+    from rebdyn.flexible.response import CENTRAL_BOUND, RK4_BOUND
 
     kw = {"speed": SPEED, "start": "zero"}
     cands = []
     for red, unreduced in [(r, False) for r in reds] + [(full, True)]:
         nm = len(red.red.modal_frequencies)
         wr = red.highest_frequency(red.static_equilibrium()[1], SPEED)
-        # RK4 at its default step (h w_max = 1), a quarter of it (the convergence check) and
-        # at rebdyn's documented bound h w_max = RK4_BOUND (a user's `dt`; it counts only
-        # when its error is that of the quarter step to STEP_CONVERGED, as the default's)
-        runs = [("rk4", None), ("rk4", 0.25 / wr), ("rk4", RK4_BOUND / wr)]
+        # the model's step-converged run first (RK4 at a quarter of its default step, the
+        # model's own error), then each explicit method at its default step and at rebdyn's
+        # documented bound (the largest `dt` a user may give), Newmark at fixed steps
+        runs = [("rk4", 0.25 / wr), ("rk4", None), ("rk4", RK4_BOUND / wr), ("central", None),
+                ("central", CENTRAL_BOUND / wr)]
         if unreduced:
             runs += [("newmark", dt) for dt in FULL_NEWMARK_STEPS]
         elif red is reds[0] or red is reds[1]:
             runs += [("newmark", dt) for dt in NEWMARK_STEPS]
         model = (f"unreduced: {nm} modes + {red.red.nb} boundary DOFs" if unreduced else
                  f"cut-off {red.red.cutoff:.0f} rad/s: {nm} modes + {red.red.nb} boundary DOFs")
-        rk = []
+        conv = None
         for method, dt in runs:
             simulate(red, 1e-3, method=method, dt=dt, **kw)  # compile / warm
             wall, cpu, ds = _timed(lambda red=red, method=method, dt=dt: simulate(
                 red, T_END, method=method, dt=dt, every=100, **kw), REPEAT)
-            err = float(np.linalg.norm(_disk_end(ds) - xe)) / size
+            end = _disk_end(ds)
+            err = float(np.linalg.norm(end - xe)) / size
+            if conv is None:
+                conv = (end, err)
+            bound = error_bound(end, conv[0], conv[1], xe, size)
             case = f"rebdyn {method} dt={ds.attrs['dt']:.3g} s, {model}"
-            rows.append(_row(case, wall, cpu, err))
-            if method == "rk4":
-                rk.append((wall, cpu, err, case))
-            elif unreduced:
-                cands.append((wall, cpu, err, case))
-        for run in (rk[0], rk[2]):
-            if abs(run[2] - rk[1][2]) <= STEP_CONVERGED * rk[1][2]:
-                cands.append(run)
+            rows.append(_row(case, wall, cpu, err, bound=f"{bound:.2e}"))
+            cands.append((wall, cpu, bound, case))
         if not unreduced:  # the fixed cost of a call (equilibrium, w_max, the Dataset)
             wall, cpu, _ = _timed(lambda red=red, wr=wr: simulate(red, 10.0 / wr, **kw), REPEAT)
             rows.append({"benchmark": "flexible", "case": f"rebdyn set-up of one call, {nm} "
@@ -223,7 +230,7 @@ def _theirs(c, red, xe, size, rows):
 
 def _matched(cands, theirs):
     """For each ROSS run's error as the target: each side's fastest run (CPU time) at or
-    below it, and ROSS's time over rebdyn's."""
+    below it (rebdyn's runs by their :func:`error_bound`), and ROSS's time over rebdyn's."""
     rows = []
     for mode, runs in theirs.items():
         for target in sorted({r[2] for r in runs}, reverse=True):

@@ -228,7 +228,7 @@ def prime(jobs: int | None = None, full: bool = False, report=print) -> float:
     # the flexible rotor's loops (docs/flexible.md): a synthetic system, ROSS not needed
     from .flexible.warm import prime_flexible
 
-    report(f"warm-up flexible rotor: rk4, newmark: {prime_flexible():.1f} s")
+    report(f"warm-up flexible rotor: rk4, central, newmark: {prime_flexible():.1f} s")
     total = time.perf_counter() - t0
     report(f"warm-up done: {len(todo) + 1} runs in {total:.1f} s, cache {numba_cache_dir}")
     return total

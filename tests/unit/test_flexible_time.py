@@ -1,7 +1,8 @@
 """Compiled time integration of the reduced flexible rotor (docs/flexible.md,
 "Integration"): steady unbalance response against the harmonic solution, the gravity
 equilibrium against the weight, the analytic bearing Jacobian against finite
-differences, RK4 against Newmark on nonlinear rolling bearings, the RK4 step bound."""
+differences, RK4, the central difference and Newmark against each other on nonlinear rolling
+bearings, the central difference's order and its run-up path, the explicit step bounds."""
 
 from __future__ import annotations
 
@@ -44,11 +45,11 @@ def _rolling_system(flex, rolling, unbalance=1e-4):
                           unbalance=[FlexUnbalance(3, unbalance)], zeta=0.02)
 
 
-@pytest.mark.parametrize("method", ["rk4", "newmark"])
+@pytest.mark.parametrize("method", ["rk4", "central", "newmark"])
 def test_steady_unbalance_response_is_the_harmonic_solution(flex, method):
     """Linear supports: after the transient (1.2 s), the disk's x and y amplitudes equal
-    ``|P|`` of ``(K - w^2 M + i w (C + w G)) P = F`` to 0.1 % (measured: RK4 2e-7,
-    Newmark 3e-4 at its default step)."""
+    ``|P|`` of ``(K - w^2 M + i w (C + w G)) P = F`` to 0.1 % (measured: RK4 2e-7, the
+    central difference 3e-5, Newmark 3e-4 at their default steps)."""
     sysm = _linear_system(flex)
     amp = np.abs(sysm.unbalance_response([OMEGA], 3)[0])
     ds = simulate(sysm, 1.2, speed=OMEGA, method=method)
@@ -102,14 +103,25 @@ def test_support_jacobian_is_the_derivative_of_the_forces(flex, rolling):
                                atol=1e-6 * np.abs(J).max())
 
 
-def test_rk4_and_newmark_agree_on_nonlinear_bearings(flex, rolling):
+@pytest.mark.parametrize("method", ["newmark", "central"])
+def test_rk4_and_implicit_or_central_agree_on_nonlinear_bearings(flex, rolling, method):
     """Rolling bearings with clearance, gravity and unbalance at 400 rad/s for 0.05 s: the
-    disk's path by Newmark at dt = 2e-6 s equals RK4's (its own step from w_max) to 0.5 % of
-    the orbit's size."""
+    disk's path by Newmark at RK4's step (its own, from w_max) and by the central difference
+    at 1.25 times it (``h w_max = 1.25``, near its bound ``sqrt 2``; every 8th step is RK4's
+    every 10th) equal RK4's to 0.5 % of the orbit's size (measured: Newmark 0.15 %, central
+    0.09 %). The bearing forces carry the fast modes near ``w_max`` that the roller passes
+    excite, where every method at ``h w_max ~ 1`` has its phase error: measured against RK4,
+    7.3 % of their range for both Newmark and the central difference (RK4 at half its step:
+    0.5 %); the central difference's are held to 10 %."""
     sysm = _rolling_system(flex, rolling)
     a = simulate(sysm, 0.05, speed=OMEGA, method="rk4", every=10)
     nsteps = int(round(0.05 / a.attrs["dt"]))
-    b = simulate(sysm, 0.05, speed=OMEGA, method="newmark", dt=0.05 / nsteps, every=10)
+    if method == "newmark":
+        b = simulate(sysm, 0.05, speed=OMEGA, method="newmark", dt=0.05 / nsteps, every=10)
+    else:
+        b = simulate(sysm, 0.05, speed=OMEGA, method="central", dt=0.05 / nsteps * 1.25,
+                     every=8)
+        np.testing.assert_allclose(b.time.values, a.time.values, rtol=1e-12)
     xa, xb = a.x.sel(node="disk0").values, b.x.sel(node="disk0").values
     ya, yb = a.y.sel(node="disk0").values, b.y.sel(node="disk0").values
     size = max(np.ptp(xa), np.ptp(ya))
@@ -117,19 +129,78 @@ def test_rk4_and_newmark_agree_on_nonlinear_bearings(flex, rolling):
     assert np.max(np.abs(xa - xb)) <= 5e-3 * size
     assert np.max(np.abs(ya - yb)) <= 5e-3 * size
     assert np.all(np.isfinite(a.bearing_fy.values))
+    if method == "central":
+        fa, fb = a.bearing_fy.values, b.bearing_fy.values
+        assert np.max(np.abs(fa - fb)) <= 0.1 * np.ptp(fa)
 
 
-def test_rk4_step_beyond_the_bound_is_one_line(flex):
+@pytest.mark.parametrize(("method", "name"), [("rk4", "RK4"), ("central", "central difference")])
+def test_explicit_step_beyond_the_bound_is_one_line(flex, method, name):
     sysm = _linear_system(flex)
-    with pytest.raises(InputError, match=r"dt = 0.001 s is too long for the explicit RK4: .* "
-                                         r"highest frequency is .* rad/s"):
-        simulate(sysm, 0.01, speed=OMEGA, dt=1e-3)
+    with pytest.raises(InputError, match=rf"dt = 0.001 s is too long for the explicit {name}: "
+                                         r".* highest frequency is .* rad/s"):
+        simulate(sysm, 0.01, speed=OMEGA, dt=1e-3, method=method)
+
+
+def _end(ds):
+    return np.array([ds.x.sel(node="disk0").values[-1], ds.y.sel(node="disk0").values[-1]])
+
+
+def test_central_difference_is_second_order(flex):
+    """Linear supports, from rest at q = 0 with the unbalance at 400 rad/s for 5 ms: the
+    central difference's error at the disk against RK4 at a twentieth of its step falls 4x
+    per halving of the step (measured: 3.78, 4.00, 3.94), from its bound down."""
+    from rebdyn.flexible.response import CENTRAL_BOUND
+
+    sysm = _linear_system(flex)
+    T = 5e-3
+    wmax = sysm.highest_frequency(sysm.static_equilibrium()[1], OMEGA)
+    ref = _end(simulate(sysm, T, speed=OMEGA, dt=0.05 / wmax, every=100, start="zero"))
+    errs = []
+    for k in range(4):
+        ds = simulate(sysm, T, speed=OMEGA, method="central", dt=CENTRAL_BOUND / wmax / 2 ** k,
+                      every=5, start="zero")
+        errs.append(np.linalg.norm(_end(ds) - ref))
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    assert np.all((ratios > 3.6) & (ratios < 4.4)), ratios
+
+
+def test_central_difference_run_up_iterates_to_the_refactored_solution(flex, rolling):
+    """A run-up from 300 to 1100 rad/s in 0.02 s on rolling bearings: the central
+    difference's step matrix ``M + h/2 (C + w G)`` inverted once at the start speed with the
+    speed's change iterated to rounding gives the same path as inverting it again at every
+    step (``iters = 0``) to 1e-9 of the orbit's size, and both follow RK4's run-up to 0.5 %
+    of it."""
+    from rebdyn.flexible.kernels import central_run
+
+    sysm = _rolling_system(flex, rolling)
+    T, w0, w1 = 0.02, 300.0, 1100.0
+    ds = simulate(sysm, T, speed=w0, speed_end=w1, method="central", every=10)
+    dt, n = ds.attrs["dt"], sysm.M.shape[0]
+    nsteps = int(round(T / dt))
+    pk, rol = sysm.packed()
+    Bu, amt, ang = sysm.unbalance_arrays()
+    P = np.zeros((nsteps // 10 + 1, n))
+    V, WR = np.zeros_like(P), np.zeros((P.shape[0], len(rol), 2))
+    rc = central_run(sysm.static_equilibrium()[0], np.zeros(n), sysm.M, sysm.K_lin, sysm.C,
+                     sysm.G, sysm.F_static, Bu, amt, ang, w0, (w1 - w0) / T, dt, nsteps, 10,
+                     *pk, P, V, WR, 0)
+    assert rc == nsteps
+    size = np.ptp(ds.p.values, axis=0).max()
+    assert size > 0
+    assert np.max(np.abs(P - ds.p.values)) <= 1e-9 * size
+    rk = simulate(sysm, T, speed=w0, speed_end=w1, method="rk4", every=1).interp(
+        time=ds.time.values)
+    for k in "xy":
+        a, b = ds[k].sel(node="disk0").values, rk[k].sel(node="disk0").values
+        assert np.max(np.abs(a - b)) <= 5e-3 * np.ptp(b)
 
 
 def test_last_sample_is_at_t_end_and_rk4_matches_an_adaptive_reference(flex, rolling):
-    """From rest at q = 0 the shaft drops under gravity onto the rollers (speed 0): RK4 at a
-    quarter of its bound and Newmark end at exactly ``t_end`` and match scipy's DOP853 at
-    rtol 1e-11 on the same reduced equations (measured on the built-in case: Newmark 8e-9)."""
+    """From rest at q = 0 the shaft drops under gravity onto the rollers (speed 0): RK4 and
+    the central difference at ``h = 0.25 / w_max`` and Newmark end at exactly ``t_end`` and
+    match scipy's DOP853 at rtol 1e-11 on the same reduced equations to 1e-4 (measured on the
+    built-in case: Newmark 8e-9)."""
     from scipy.integrate import solve_ivp
 
     sysm = _rolling_system(flex, rolling, unbalance=0.0)
@@ -148,7 +219,8 @@ def test_last_sample_is_at_t_end_and_rk4_matches_an_adaptive_reference(flex, rol
     sol = solve_ivp(rhs, (0, T), np.zeros(2 * n), method="DOP853", rtol=1e-11, atol=1e-16)
     ref = sysm.node_rows(3) @ sol.y[:n, -1]
     wmax = sysm.highest_frequency(sysm.static_equilibrium()[1])
-    for method, dt, tol in (("rk4", 0.25 / wmax, 1e-4), ("newmark", 5e-7, 1e-4)):
+    for method, dt, tol in (("rk4", 0.25 / wmax, 1e-4), ("central", 0.25 / wmax, 1e-4),
+                            ("newmark", 5e-7, 1e-4)):
         ds = simulate(sysm, T, speed=0.0, method=method, dt=dt, every=7, start="zero")
         assert ds.time.values[-1] == pytest.approx(T, rel=1e-12)
         end = np.array([ds.x.sel(node="disk0").values[-1], ds.y.sel(node="disk0").values[-1]])

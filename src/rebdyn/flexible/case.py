@@ -93,7 +93,7 @@ class RunTable(_Strict):
     speed: Num = 0.0
     speed_end: Num | None = None
     t_end: Num = 0.1
-    method: Literal["rk4", "newmark"] = "rk4"
+    method: Literal["rk4", "central", "newmark"] = "rk4"
     dt: Num | None = None
     every: int = 1
 

@@ -13,8 +13,9 @@ unbalances ``U`` at angle ``gamma`` acting through the rows ``B_u`` of ``T`` at 
     F_u = B_u^T U [w^2 cos(theta + gamma) + a sin(theta + gamma),
                    w^2 sin(theta + gamma) - a cos(theta + gamma)]
 
-(the reaction on the shaft of the unbalance mass's acceleration). Two loops, no Python call
-per step: :func:`rk4_run` (explicit, ``M^-1`` given) and :func:`newmark_run` (Newmark's
+(the reaction on the shaft of the unbalance mass's acceleration). Three loops, no Python call
+per step: :func:`rk4_run` (explicit, ``M^-1`` given), :func:`central_run` (the explicit
+central difference: one bearing evaluation a step) and :func:`newmark_run` (Newmark's
 average acceleration, unconditionally stable for the linear part, with Newton iterations on
 ``4/h^2 M + 2/h D + K + sum_s S_s^T Kb_s S_s``).
 """
@@ -28,7 +29,7 @@ from numba import njit
 
 from ..bearings.kernels import bearing_eval
 
-__all__ = ["support_forces", "rk4_run", "newmark_run"]
+__all__ = ["support_forces", "rk4_run", "central_run", "newmark_run"]
 
 _MAP = np.array([0, 1, 3, 4], dtype=np.int64)  # [x, y, theta_x, theta_y] in the bearing's five
 
@@ -221,6 +222,135 @@ def rk4_run(p0, v0, Minv, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, every
         if (step + 1) % every == 0 and row < P.shape[0]:
             _accel(t + dt, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff,
                    fpar, foff, sidx, ratio, cage0, k1, Wrec, F, fb, r, u, W, Kb, q)
+            P[row] = p
+            V[row] = v
+            WR[row] = Wrec
+            row += 1
+    return nsteps
+
+
+@njit(cache=True, inline="always")
+def _matvec(AT, r, out):
+    """``out = A r`` from ``AT = A^T`` (the loop order of :func:`_accel`)."""
+    n = out.shape[0]
+    for i in range(n):
+        out[i] = 0.0
+    for j in range(n):
+        rj = r[j]
+        for i in range(n):
+            out[i] += AT[j, i] * rj
+
+
+@njit(cache=True)
+def _central_inverse(M, C, G, h, w):
+    """``((M + h/2 (C + w G))^-1)^T``, contiguous: the matrix :func:`central_run` solves."""
+    return np.ascontiguousarray(np.linalg.inv(M + 0.5 * h * (C + w * G)).T)
+
+
+#: fixed-point iterations of :func:`central_run` on the speed change before it refactors
+CENTRAL_ITER = 8
+#: their convergence: the largest change at most this fraction of the largest entry
+CENTRAL_TOL = 4e-15
+
+
+@njit(cache=True)
+def central_run(p0, v0, M, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, every,
+                kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, P, V, WR,
+                iters=CENTRAL_ITER):
+    """Explicit central difference, Newmark's ``beta = 0``, ``gamma = 1/2`` on Eq. F3
+    (docs/flexible.md, "Integration"), second order, one bearing evaluation a step::
+
+        p1 = p + h v + h^2/2 a,     v* = v + h/2 a,
+        (M + h/2 D1) a1 = F1 - K p1 - sum_s S_s^T Wb_s(S_s p1) - D1 v*,   v1 = v* + h/2 a1
+
+    with ``D1 = C + w(t1) G``. The bearing forces depend on the displacements only, so the
+    step is explicit: the matrix is inverted once, at the speed ``w0``; in a run-up the
+    remainder ``h/2 (w1 - w_ref) G a1`` is moved to the right-hand side and iterated to
+    rounding (``iters`` iterations at most, each one product; :data:`CENTRAL_ITER`), and
+    the matrix is inverted again at ``w1`` when they do not suffice (``iters = 0``: at every
+    step of a run-up). Stable for ``h w_max < 2`` on the
+    linear part (Newmark's bound for ``gamma = 1/2``, whatever the damping).
+
+    Outputs as :func:`rk4_run` (the forces at each saved state are those of its step);
+    returns ``nsteps`` or ``-(step + 1)`` at the first non-finite state. A step allocates
+    nothing."""
+    n = p0.shape[0]
+    ns = kinds.shape[0]
+    h = dt
+    p = p0.copy()
+    v = v0.copy()
+    a = np.zeros(n)
+    x = np.zeros(n)
+    vs = np.zeros(n)
+    rhs = np.zeros(n)
+    an = np.zeros(n)
+    y = np.zeros(n)
+    z = np.zeros(n)
+    Wrec = np.zeros((ns, 2))
+    F, fb, r, u, W, Kb, q = _scratch(n, nel)
+    MinvT, KT, CT, GT = _transposed(np.linalg.inv(M), K, C, G)
+    _accel(0.0, p, v, MinvT, KT, CT, GT, Fs, Bu, amt, ang, w0, wdot, kinds, ipar, ioff, fpar, foff,
+           sidx, ratio, cage0, a, Wrec, F, fb, r, u, W, Kb, q)
+    P[0] = p
+    V[0] = v
+    WR[0] = Wrec
+    row = 1
+    wref = w0
+    AT = _central_inverse(M, C, G, h, wref)
+    h2 = 0.5 * h
+    hh = 0.5 * h * h
+    for step in range(nsteps):
+        t1 = (step + 1) * h
+        for i in range(n):
+            x[i] = p[i] + h * v[i] + hh * a[i]
+            vs[i] = v[i] + h2 * a[i]
+        w1, th1 = _load(t1, Fs, Bu, amt, ang, w0, wdot, F)
+        for i in range(n):
+            fb[i] = 0.0
+        _support_forces(x, th1, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, Kb,
+                        False, Wrec, u, W, Kb, q)
+        for i in range(n):
+            rhs[i] = F[i] - fb[i]
+        for j in range(n):
+            xj = x[j]
+            vj = vs[j]
+            for i in range(n):
+                rhs[i] -= KT[j, i] * xj + (CT[j, i] + w1 * GT[j, i]) * vj
+        _matvec(AT, rhs, an)
+        dw = h2 * (w1 - wref)
+        if dw != 0.0:
+            done = False
+            for _ in range(iters):
+                for i in range(n):
+                    y[i] = rhs[i]
+                for j in range(n):
+                    aj = dw * an[j]
+                    for i in range(n):
+                        y[i] -= GT[j, i] * aj
+                _matvec(AT, y, z)
+                big = 0.0
+                change = 0.0
+                for i in range(n):
+                    big = max(big, abs(z[i]))
+                    change = max(change, abs(z[i] - an[i]))
+                    an[i] = z[i]
+                if change <= CENTRAL_TOL * big + 1e-300:
+                    done = True
+                    break
+            if not done:  # the speed has moved too far from the inverted matrix's
+                wref = w1
+                AT = _central_inverse(M, C, G, h, wref)
+                _matvec(AT, rhs, an)
+        finite = True
+        for i in range(n):
+            p[i] = x[i]
+            v[i] = vs[i] + h2 * an[i]
+            a[i] = an[i]
+            if not math.isfinite(p[i]) or not math.isfinite(v[i]):
+                finite = False
+        if not finite:
+            return -(step + 1)
+        if (step + 1) % every == 0 and row < P.shape[0]:
             P[row] = p
             V[row] = v
             WR[row] = Wrec

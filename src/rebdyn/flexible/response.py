@@ -7,8 +7,11 @@ comes from the reduced model's largest eigenvalue modulus ``w_max`` (state matri
 supports' tangent stiffness at the equilibrium, the damping and the gyroscopic terms at the
 highest speed): RK4 is stable up to ``|h lambda| = 2 sqrt 2`` on the imaginary axis and
 2.79 on the real one; rebdyn asks ``h w_max <= 2`` (the bearings stiffen under load) and
-picks ``h = 1 / w_max`` by default. Newmark's average acceleration has no such bound; its
-default step is 20 per period of the highest frequency of interest, the cut-off.
+picks ``h = 1 / w_max`` by default. The explicit central difference (one bearing
+evaluation a step against RK4's four) is stable up to ``h w_max = 2``; rebdyn asks the same
+fraction of it, ``h w_max <= sqrt 2``, and picks half of that by default. Newmark's average
+acceleration has no such bound; its default step is 20 per period of the highest frequency
+of interest, the cut-off.
 """
 
 from __future__ import annotations
@@ -19,13 +22,19 @@ import numpy as np
 import xarray as xr
 
 from ..errors import ComputationError, InputError
-from .kernels import newmark_run, rk4_run
+from .kernels import central_run, newmark_run, rk4_run
 from .system import FlexibleSystem
 
-__all__ = ["simulate", "RK4_BOUND"]
+__all__ = ["simulate", "RK4_BOUND", "CENTRAL_BOUND", "METHODS"]
 
 #: ``h w_max`` allowed for the explicit RK4 (its exact linear bound is 2 sqrt 2 = 2.83).
 RK4_BOUND = 2.0
+#: ``h w_max`` allowed for the explicit central difference: the same fraction (1 / sqrt 2) of
+#: its exact linear bound, 2, as RK4's of 2 sqrt 2 (bearings stiffen under load)
+CENTRAL_BOUND = math.sqrt(2.0)
+#: the explicit methods' bounds; each one's default step is half of it
+BOUNDS = {"rk4": RK4_BOUND, "central": CENTRAL_BOUND}
+METHODS = ("rk4", "central", "newmark")
 
 
 def check_centrifugal(system: FlexibleSystem, w0: float, w1: float) -> None:
@@ -67,8 +76,8 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
             raise InputError(f"{k} = {v!r} is invalid: it must be a finite number")
     if t_end <= 0:
         raise InputError(f"t_end = {t_end!r} is invalid: it must be > 0 s")
-    if method not in ("rk4", "newmark"):
-        raise InputError(f"method = {method!r} is unknown: use 'rk4' or 'newmark'")
+    if method not in METHODS:
+        raise InputError(f"method = {method!r} is unknown: use 'rk4', 'central' or 'newmark'")
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise InputError(f"every = {every!r} is invalid: it must be an integer >= 1")
     w1 = float(speed if speed_end is None else speed_end)
@@ -80,14 +89,16 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
     if start == "zero":
         p0 = np.zeros_like(p0)
     wmax = system.highest_frequency(tang, max(abs(float(speed)), abs(w1)))
+    bound = BOUNDS.get(method)
     if dt is None:
-        dt = 1.0 / wmax if method == "rk4" else 2 * math.pi / system.red.cutoff / 20
+        dt = 0.5 * bound / wmax if bound else 2 * math.pi / system.red.cutoff / 20
     if not (math.isfinite(dt) and dt > 0):
         raise InputError(f"dt = {dt!r} is invalid: it must be > 0 s")
-    if method == "rk4" and dt * wmax > RK4_BOUND:
+    if bound and dt * wmax > bound:
+        name = "RK4" if method == "rk4" else "central difference"
         raise InputError(
-            f"dt = {dt:.6g} s is too long for the explicit RK4: the reduced model's highest "
-            f"frequency is {wmax:.6g} rad/s, so dt must be <= {RK4_BOUND / wmax:.6g} s "
+            f"dt = {dt:.6g} s is too long for the explicit {name}: the reduced model's highest "
+            f"frequency is {wmax:.6g} rad/s, so dt must be <= {bound / wmax:.6g} s "
             "(lower the cut-off or use method = 'newmark')"
         )
     # a whole number of output intervals, so the last sample is at t_end (dt shortens a
@@ -106,12 +117,15 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
         rc = rk4_run(p0, v0, np.linalg.inv(system.M), system.K_lin, system.C, system.G,
                      system.F_static, Bu, amt, ang, float(speed), wdot, dt, nsteps, every,
                      *pk, P, V, WR)
+    elif method == "central":
+        rc = central_run(p0, v0, system.M, system.K_lin, system.C, system.G, system.F_static,
+                         Bu, amt, ang, float(speed), wdot, dt, nsteps, every, *pk, P, V, WR)
     else:
         rc = newmark_run(p0, v0, system.M, system.K_lin, system.C, system.G, system.F_static,
                          Bu, amt, ang, float(speed), wdot, dt, nsteps, every, *pk, float(tol),
                          int(max_iter), P, V, WR)
     if rc < 0:
-        what = "diverged" if method == "rk4" else "found no Newton solution"
+        what = "found no Newton solution" if method == "newmark" else "diverged"
         raise ComputationError(f"the flexible rotor's {method} integration {what} at step "
                                f"{-rc} (t = {-rc * dt:.6g} s, dt = {dt:.3g} s): shorten dt")
     t = np.arange(nout) * every * dt

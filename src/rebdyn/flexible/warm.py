@@ -7,8 +7,8 @@ positive-definite stiffness: a set of matrices with the right shapes and types, 
 model) on two NU205 ECP roller bearings with clearance, gravity and an unbalance runs the
 same code as ``rebdyn flexible CASE --out``: the static equilibrium
 (:func:`~rebdyn.flexible.kernels.support_forces`), then a few steps of
-:func:`~rebdyn.flexible.kernels.rk4_run` and :func:`~rebdyn.flexible.kernels.newmark_run`,
-which writes them to the cache.
+:func:`~rebdyn.flexible.kernels.rk4_run`, :func:`~rebdyn.flexible.kernels.central_run` and
+:func:`~rebdyn.flexible.kernels.newmark_run`, which writes them to the cache.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def _toy_rotor():
 
 
 def prime_flexible() -> float:
-    """Run the toy system through both flexible loops; returns the seconds."""
+    """Run the toy system through the three flexible loops; returns the seconds."""
     from ..bearings import catalogue
     from ..bearings.model import build_model
     from .response import simulate
@@ -48,6 +48,6 @@ def prime_flexible() -> float:
     rotor = _toy_rotor()
     sysm = FlexibleSystem(rotor, [FlexSupport("A", 0, bearing), FlexSupport("B", 2, bearing)],
                           1e9, gravity=True, unbalance=[FlexUnbalance(1, 1e-4)], zeta=0.02)
-    for method in ("rk4", "newmark"):
+    for method in ("rk4", "central", "newmark"):
         simulate(sysm, 1e-5, speed=300.0, speed_end=310.0, method=method, dt=1e-6)
     return time.perf_counter() - t0
