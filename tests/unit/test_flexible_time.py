@@ -335,3 +335,20 @@ def test_rigid_limit_through_a_time_run(rolling):
     assert np.max(np.abs(xf - xr)) <= 1e-2 * size
     assert np.max(np.abs(yf - yr)) <= 1e-2 * size
     assert yf.mean() == pytest.approx(yr.mean(), rel=1e-3)
+
+
+def test_static_equilibrium_that_does_not_converge_says_so(flex, rolling):
+    """The compiled Newton iteration (``static_newton``) from the rotor floating in the
+    clearance needs several steps; one step is not enough, and that is one line with the
+    residual, not a wrong equilibrium."""
+    from rebdyn.errors import ComputationError
+
+    sysm = _rolling_system(flex, rolling, unbalance=0.0)
+    p, _ = sysm.static_equilibrium()
+    with pytest.raises(ComputationError, match=r"did not converge: residual \S+ N"):
+        sysm.static_equilibrium(max_iter=1)
+    pk, _ = sysm.packed()
+    fb = np.zeros_like(p)
+    support_forces(p, 0.0, *pk, fb, np.zeros((1, 1)), False, np.zeros((2, 2)))
+    r = sysm.F_static - sysm.K_lin @ p - fb
+    assert np.linalg.norm(r) <= 1e-10 * (np.linalg.norm(sysm.F_static) + np.abs(fb).sum())

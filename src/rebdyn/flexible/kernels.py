@@ -29,7 +29,7 @@ from numba import njit
 
 from ..bearings.kernels import bearing_eval
 
-__all__ = ["support_forces", "rk4_run", "central_run", "newmark_run"]
+__all__ = ["support_forces", "static_newton", "rk4_run", "central_run", "newmark_run"]
 
 _MAP = np.array([0, 1, 3, 4], dtype=np.int64)  # [x, y, theta_x, theta_y] in the bearing's five
 
@@ -89,6 +89,56 @@ def _support_forces(p, theta, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0,
         Wrec[s, 0] = W[0]
         Wrec[s, 1] = W[1]
     return bad
+
+
+@njit(cache=True)
+def static_newton(K, F, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, rtol,
+                  max_iter):
+    """Static equilibrium ``K p + sum_s S_s^T Wb_s(S_s p) = F`` at the initial cage angles
+    from ``p = 0``, compiled (:meth:`rebdyn.flexible.system.FlexibleSystem.
+    static_equilibrium`): Newton steps on the analytic Jacobian ``K + sum_s S_s^T Kb_s S_s``,
+    regularised by ``1e-9`` of its largest diagonal entry (the rotor floats in the clearance
+    at the start), each halved until the residual's norm falls (60 halvings at most).
+    Converged when ``|r| <= rtol (|F| + sum |fb|)``. Returns ``(p, iterations)``, with
+    ``iterations = -1`` when ``max_iter`` steps did not converge."""
+    n = F.shape[0]
+    ns = kinds.shape[0]
+    Wrec = np.zeros((ns, 2))
+    u = np.zeros(5)
+    W = np.zeros(5)
+    Kb = np.zeros((5, 5))
+    q = np.zeros(max(np.max(nel), 1) if nel.shape[0] > 0 else 1)
+    eye = np.eye(n)
+
+    def resid(p):
+        fb = np.zeros(n)
+        J = np.zeros((n, n))
+        _support_forces(p, 0.0, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, J,
+                        True, Wrec, u, W, Kb, q)
+        return F - K @ p - fb, K + J, np.sum(np.abs(fb))
+
+    p = np.zeros(n)
+    r, J, fbn = resid(p)
+    scale = np.linalg.norm(F) + 1e-300
+    for it in range(max_iter + 1):
+        rn = np.linalg.norm(r)
+        if rn <= rtol * (scale + fbn):
+            return p, it
+        if it == max_iter:
+            break
+        mu = 1e-9 * np.max(np.abs(np.diag(J)))
+        d = np.linalg.solve(J + mu * eye, r)
+        step = 1.0
+        pt = p + d
+        rt, Jt, ft = resid(pt)
+        for _ in range(59):
+            if np.linalg.norm(rt) < rn:
+                break
+            step *= 0.5
+            pt = p + step * d
+            rt, Jt, ft = resid(pt)
+        p, r, J, fbn = pt, rt, Jt, ft
+    return p, -1
 
 
 @njit(cache=True, inline="always")

@@ -327,39 +327,21 @@ class FlexibleSystem:
 
     def static_equilibrium(self, rtol: float = 1e-10, max_iter: int = 200):
         """``K_lin p + sum_s S_s^T Wb_s(S_s p) = F_s`` at the initial cage angles: regularised
-        Newton steps, halved until the residual falls. Returns ``(p, per-support 5 x 5
+        Newton steps, halved until the residual falls, compiled
+        (:func:`rebdyn.flexible.kernels.static_newton`). Returns ``(p, per-support 5 x 5
         tangents, None for linear)``."""
-        from .kernels import support_forces
+        from .kernels import static_newton, support_forces
 
         pk, rol = self.packed()
-        n = self.M.shape[0]
-        p = np.zeros(n)
-        Wrec = np.zeros((len(rol), 2))
-
-        def resid(p):
-            fb = np.zeros(n)
-            J = np.zeros((n, n))
-            support_forces(p, 0.0, *pk, fb, J, True, Wrec)
-            return self.F_static - self.K_lin @ p - fb, self.K_lin + J, float(np.sum(np.abs(fb)))
-
-        r, J, fbn = resid(p)
-        scale = float(np.linalg.norm(self.F_static)) + 1e-300
-        for _ in range(max_iter):
-            rn = float(np.linalg.norm(r))
-            if rn <= rtol * (scale + fbn):
-                break
-            mu = 1e-9 * float(np.max(np.abs(np.diag(J))))
-            d = np.linalg.solve(J + mu * np.eye(n), r)
-            s = 1.0
-            for _ in range(60):
-                rt, Jt, ft = resid(p + s * d)
-                if np.linalg.norm(rt) < rn:
-                    break
-                s *= 0.5
-            p, r, J, fbn = p + s * d, rt, Jt, ft
-        else:
+        p, it = static_newton(np.ascontiguousarray(self.K_lin),
+                              np.ascontiguousarray(self.F_static, dtype=float), *pk,
+                              float(rtol), int(max_iter))
+        if it < 0:
+            fb = np.zeros_like(p)
+            support_forces(p, 0.0, *pk, fb, np.zeros((1, 1)), False, np.zeros((len(rol), 2)))
+            res = np.linalg.norm(self.F_static - self.K_lin @ p - fb)
             raise ComputationError(f"static equilibrium of the flexible rotor did not converge: "
-                                   f"residual {np.linalg.norm(r):.3g} N")
+                                   f"residual {res:.3g} N")
         tang = []
         for i, s in enumerate(self.supports):
             if s.linear:
