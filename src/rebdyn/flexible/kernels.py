@@ -318,8 +318,8 @@ def central_run(p0, v0, M, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, ever
     remainder ``h/2 (w1 - w_ref) G a1`` is moved to the right-hand side and iterated to
     rounding (``iters`` iterations at most, each one product; :data:`CENTRAL_ITER`), and
     the matrix is inverted again at ``w1`` when they do not suffice (``iters = 0``: at every
-    step of a run-up). Stable for ``h w_max < 2`` on the
-    linear part (Newmark's bound for ``gamma = 1/2``, whatever the damping).
+    step of a run-up). Stable for ``h w_max < 2`` on the linear part (Newmark's bound for
+    ``gamma = 1/2``, whatever the damping).
 
     Outputs as :func:`rk4_run` (the forces at each saved state are those of its step);
     returns ``nsteps`` or ``-(step + 1)`` at the first non-finite state. A step allocates
