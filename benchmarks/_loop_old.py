@@ -60,8 +60,6 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
         save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work)
         isave += 1
     h = initial_step(mid, 0.2, t_end, y, k[0], rtol, atol, par, work)
-    expo1 = 0.2 - 0.04 * 0.75
-    facold = 1e-4
     nacc = 0
     nrej = 0
     reject = False
@@ -96,7 +94,7 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
             reject = True
             nrej += 1
             continue
-        fac11 = err**expo1
+        fac11 = err**0.2
         if err > 1.0:
             h = h / min(5.0, fac11 / 0.9)
             reject = True
@@ -117,7 +115,6 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
                 ys[i] = y[i] + th * (ydiff + th1 * (bspl + th * (r4 + th1 * h * r5)))
             save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
             isave += 1
-        facold = max(err, 1e-4)
         nacc += 1
         if (nacc & 255) == 0:
             model_progress(mid, par, t)  # read by a watching thread (progress bar)
@@ -130,7 +127,7 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
             for i in range(n2):
                 xfail[i] = y[i]
             return status, t, nacc, nrej, isave
-        fac = max(0.1, min(5.0, fac11 / facold**0.04 / 0.9))
+        fac = max(0.1, min(5.0, fac11 / 0.9))
         hnew = h / fac
         h = min(hnew, h) if reject else hnew
         reject = False

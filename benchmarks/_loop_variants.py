@@ -179,8 +179,6 @@ def dopri5_variant(scratch, sparse, fm, n, x0, t_end, t_save, rtol, atol, max_st
         nev += 1
     h = _initial_step(t_end, y, k[0], rtol, atol, sf, si, ipar, fpar, tab, hist, u5, fb, fe, du,
                       K2, q)
-    expo1 = 0.2 - 0.04 * 0.75
-    facold = 1e-4
     nacc = 0
     nrej = 0
     reject = False
@@ -215,7 +213,7 @@ def dopri5_variant(scratch, sparse, fm, n, x0, t_end, t_save, rtol, atol, max_st
             reject = True
             nrej += 1
             continue
-        fac11 = err**expo1
+        fac11 = err**0.2
         if err > 1.0:
             h = h / min(5.0, fac11 / 0.9)
             reject = True
@@ -242,7 +240,6 @@ def dopri5_variant(scratch, sparse, fm, n, x0, t_end, t_save, rtol, atol, max_st
                   fpar, tab, hist, u5, fb, fe, du, K2, q)
             isave += 1
             nev += 1
-        facold = max(err, 1e-4)
         nacc += 1
         if (nacc & 255) == 0:
             hist[eq.HIST_PROGRESS] = t
@@ -255,7 +252,7 @@ def dopri5_variant(scratch, sparse, fm, n, x0, t_end, t_save, rtol, atol, max_st
             for i in range(n2):
                 xfail[i] = y[i]
             return status, t, nacc, nrej, isave, nev
-        fac = max(0.1, min(5.0, fac11 / facold**0.04 / 0.9))
+        fac = max(0.1, min(5.0, fac11 / 0.9))
         hnew = h / fac
         h = min(hnew, h) if reject else hnew
         reject = False

@@ -3,9 +3,12 @@
 The method of Dormand & Prince (1980) with the step-size controller and the
 fourth-order continuous extension of Hairer, Norsett & Wanner, *Solving
 Ordinary Differential Equations I*, 2nd ed., section II.4-II.6 (code DOPRI5):
-FSAL, PI control (``beta = 0.04``, safety 0.9, factor limits 0.2 and 10),
-weighted RMS error norm ``sk = atol + rtol max(|y|, |y_new|)``. States at the
-save times come from the dense output, forces from the right-hand side there.
+FSAL, weighted RMS error norm ``sk = atol + rtol max(|y|, |y_new|)``, and the
+classical step control ``h_new = h min(10, max(0.2, 0.9 err^(-1/5)))`` (no
+growth right after a rejection; the code's ``BETA = 0``, as SciPy's and CyRK's
+RK45: chosen on a work-precision measurement over the Lund PI control
+``beta = 0.04``, docs/dynamics.md, "What did not help"). States at the save
+times come from the dense output, forces from the right-hand side there.
 """
 
 from __future__ import annotations
@@ -106,8 +109,6 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
         save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work)
         isave += 1
     h = initial_step(mid, 0.2, t_end, y, k[0], rtol, atol, par, work)
-    expo1 = 0.2 - 0.04 * 0.75
-    facold = 1e-4
     nacc = 0
     nrej = 0
     reject = False
@@ -136,7 +137,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
             reject = True
             nrej += 1
             continue
-        fac11 = err**expo1
+        fac11 = err**0.2
         if err > 1.0:
             h = h / min(5.0, fac11 / 0.9)
             reject = True
@@ -155,7 +156,6 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                 ys[i] = y[i] + th * (ydiff + th1 * (bspl + th * (r4 + th1 * h * r5)))
             save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
             isave += 1
-        facold = max(err, 1e-4)
         nacc += 1
         if (nacc & 255) == 0:
             model_progress(mid, par, t)  # read by a watching thread (progress bar)
@@ -168,7 +168,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
             for i in range(n2):
                 xfail[i] = y[i]
             return status, t, nacc, nrej, isave
-        fac = max(0.1, min(5.0, fac11 / facold**0.04 / 0.9))
+        fac = max(0.1, min(5.0, fac11 / 0.9))  # h_new = h / fac, within [h / 5, 10 h]
         hnew = h / fac
         h = min(hnew, h) if reject else hnew
         reject = False
