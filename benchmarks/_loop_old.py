@@ -4,8 +4,9 @@ to measure the change side by side in one process (``benchmarks.bench_loops``).
 Statement for statement the steps of :func:`rebdyn.integrate.adaptive.dopri5_loop`
 and :func:`rebdyn.integrate.dop853.dop853_loop` as they were: stage, error and
 dense-output sums as loops over the full tableau rows, entries compiled with
-``LOOP_OPTIONS`` (Python's error model). They give the loops' bits (checked by
-``bench_loops`` before it times anything).
+``LOOP_OPTIONS`` (Python's error model), with the loops' step control of today
+(DOPRI5's classical control, ``rebdyn.integrate.adaptive``). They give the loops'
+bits (checked by ``bench_loops`` before it times anything).
 """
 
 from __future__ import annotations

@@ -162,7 +162,7 @@ def available(cb, x0, ts, atol_of):
     return solvers, skipped
 
 
-def ladder(start: float = 1e-4, stop: float = 1e-13):
-    """Quarter decades from ``start`` down to ``stop``."""
-    k0, k1 = round(-4 * math.log10(start)), round(-4 * math.log10(stop))
-    return [10.0 ** (-k / 4) for k in range(k0, k1 + 1)]
+def ladder(start: float = 1e-4, stop: float = 1e-13, step: int = 4):
+    """``1 / step`` decades from ``start`` down to ``stop``."""
+    k0, k1 = round(-step * math.log10(start)), round(-step * math.log10(stop))
+    return [10.0 ** (-k / step) for k in range(k0, k1 + 1)]

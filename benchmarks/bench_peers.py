@@ -10,21 +10,26 @@ quasi-static start), states on a common grid of 32 points per revolution:
   through :mod:`benchmarks._peer_rhs`; its values are checked equal bit for
   bit to rebdyn's own call at a few states before anything is timed;
 - **matched accuracy**: the error is max |uy - uy_ref| on the grid, the
-  reference rebdyn's DOP853 at rtol 1e-12. For each target error, each
-  solver's rung is the loosest rtol of a quarter-decade ladder whose error,
-  and that of the next tighter rung, are within the target; the rung before
-  it (one quarter decade looser) then misses the target, so the two bracket
-  it. Both are timed, and each solver's cost *at the target* is interpolated
-  log-log between them: ``log t = log t_a + (log T - log e_a) / (log e_b - log
-  e_a) (log t_b - log t_a)`` (``a`` the looser rung, error ``e_a > T >= e_b``),
-  the same rule for every solver, so that the ladder's spacing (7-12 % of cost
-  per rung) decides no ratio; atol is rebdyn's vector (rtol x half the
-  clearance, x ws for the velocities), numbalsoda's scalar the smallest of it;
+  reference rebdyn's DOP853 at rtol 1e-12. That error is one sample: two runs
+  at ``rtol`` and ``rtol (1 + 1e-6)`` take step sequences that part by
+  rounding and give grid errors a factor ~2 apart (docs/dynamics.md, "DOPRI5's
+  step control"). So every rung of an eighth-decade ladder of rtol is run in
+  ``COPIES`` copies ``rtol (1 + j 1e-6)`` (counting runs) and its error is their
+  median, its evaluations their mean; the evaluations at a target error ``T``
+  come from a least-squares line of log(evaluations) on log(median error)
+  over every rung within half a decade of ``T`` (at least 3), the cost at
+  ``T`` is they times the solver's wall time per evaluation (the median over
+  those rungs), the same rule for every solver, no tolerance chosen per
+  solver; atol is
+  rebdyn's vector (rtol x half the clearance, x ws for the velocities),
+  numbalsoda's scalar the smallest of it;
 - **wall time** of one integration call of each (rebdyn: the compiled loop
   itself, as the peers' compiled entries; SciPy: ``solve_ivp`` with the
-  compiled right-hand side), interleaved repetitions, median and the spread
-  (min-max) at the within-target rung, the interpolated median at the target,
-  and rebdyn / peer ratios of the interpolated medians (> 1: rebdyn slower);
+  compiled right-hand side) at copy 0 of every rung in the window,
+  ``ROUNDS`` interleaved rounds (SciPy ``SCIPY_ROUNDS``), median, over that
+  copy's counted evaluations (the time per evaluation: a rung hit by the
+  machine's other load moves one rung of the median, not the fit); the cost at
+  the target, and rebdyn / peer ratios of the costs (> 1: rebdyn slower);
 - ``count``: rebdyn's attempted steps, SciPy's ``nfev``, CyRK's
   ``steps_taken`` (numbalsoda reports none); ``evals``: right-hand-side
   evaluations, counted, and the median wall time per evaluation;
@@ -56,7 +61,9 @@ from ._peer_solvers import available, ladder
 T_END = 0.5
 #: target errors in uy (m); the motion's peak-to-peak uy is ~4.2 um
 TARGETS = (1e-9, 5e-11)
-ROUNDS, SCIPY_ROUNDS = 11, 3
+ROUNDS, SCIPY_ROUNDS = 9, 1
+#: copies of each rung, rtol (1 + j 1e-6), and the half width of the fit window (decades)
+COPIES, HALF = 4, 0.5
 BASE = ("rebdyn DOPRI5", "rebdyn DOP853")
 
 
@@ -97,30 +104,49 @@ def check_bits(cb, solvers, ref, ts) -> int:
     return picks.size
 
 
-def match(run, ref, target, cache, start):
-    """Loosest rung from ``start`` on (walking looser while it holds) whose
-    error and that of the next tighter rung are within ``target``."""
-    rungs = ladder()
+def stats(run, ref, rungs, k, cache):
+    """``(median error, mean evaluations, errors)`` of rung ``k`` over its copies."""
+    if k not in cache:
+        errs, evs = [], []
+        for j in range(COPIES):
+            y, ev = run(rungs[k] * (1.0 + j * 1e-6), counting=True)
+            errs.append(float(np.max(np.abs(y[:, 1] - ref[:, 1]))))
+            evs.append(ev)
+        cache[k] = statistics.median(errs), statistics.fmean(evs), errs, evs
+    return cache[k]
 
-    def err(k):
-        if k not in cache:
-            y, steps = run(rungs[k])
-            cache[k] = float(np.max(np.abs(y[:, 1] - ref[:, 1]))), steps
-        return cache[k][0]
 
-    def ok(k):
-        return k + 1 < len(rungs) and err(k) <= target and err(k + 1) <= target
+def window(run, ref, target, cache, start):
+    """Rungs whose median error is within ``HALF`` decades of ``target``, walking
+    from rung ``start``: looser while the error is inside, then tighter until two
+    rungs in a row are below the window."""
+    rungs = ladder(step=8)
+    hi, lo = target * 10**HALF, target * 10**-HALF
 
-    k = max(start, 0)
-    if ok(k):
-        while k > 0 and ok(k - 1):
-            k -= 1
-        return k
-    while k + 1 < len(rungs):
+    def med(k):
+        return stats(run, ref, rungs, k, cache)[0]
+
+    k = min(max(start, 0), len(rungs) - 1)
+    while k > 0 and med(k) <= hi:
+        k -= 1
+    ks, below = [], 0
+    while k < len(rungs) and below < 2:
+        e = med(k)
+        if lo <= e <= hi:
+            ks.append(k)
+            below = 0
+        elif e < lo:
+            below += 1
         k += 1
-        if ok(k):
-            return k
-    return None
+    return ks
+
+
+def fitted(target, errs, values):
+    """``(value at target, residual sd)``: least squares of log(value) on log(error)."""
+    x, y = np.log(errs), np.log(values)
+    A = np.vstack([x, np.ones_like(x)]).T
+    c, *_ = np.linalg.lstsq(A, y, rcond=None)
+    return math.exp(c[0] * math.log(target) + c[1]), float(np.std(y - A @ c))
 
 
 def _timed(run, rtol):
@@ -138,77 +164,66 @@ def run() -> list[dict]:
     nbits = check_bits(cb, solvers, ref, ts)
     rows = [{"benchmark": "peers", "case": f"right-hand sides equal bit for bit at {nbits} states "
              f"({len(solvers)} solvers)", "value": nbits, "unit": "states"}]
-    rungs = ladder()
+    rungs = ladder(step=8)
     caches = {name: {} for name in solvers}
     for target in TARGETS:
         chosen = {}
         start = None
         for name, fn in solvers.items():
             if start is None:  # rebdyn DOPRI5 first; the others start a decade looser
-                k = match(fn, ref, target, caches[name], rungs.index(1e-4))
-                start = (k or 0) - 4
+                ks = window(fn, ref, target, caches[name], rungs.index(1e-4))
+                start = (ks[0] if ks else 0) - 8
             else:
-                k = match(fn, ref, target, caches[name], start)
-            if k is None:
-                print(f"  {name}: no rtol down to {rungs[-1]:.0e} within {target:.0e}", flush=True)
+                ks = window(fn, ref, target, caches[name], start)
+            if len(ks) < 3:
+                print(f"  {name}: {len(ks)} rungs within half a decade of {target:.0e}, "
+                      "too few to fit", flush=True)
                 continue
-            if k == 0:  # no looser rung to interpolate from
-                print(f"  {name}: within {target:.0e} at the loosest rung, {rungs[0]:.0e}",
-                      flush=True)
-                continue
-            chosen[name] = k
-        runs = [(name, j) for name, k in chosen.items() for j in (k - 1, k) if j >= 0]
+            chosen[name] = ks
+        runs = [(name, k) for name, ks in chosen.items() for k in ks]
         times = {key: [] for key in runs}
         for r in range(ROUNDS):
-            for name, j in runs:
+            for name, k in runs:
                 if name.startswith("SciPy") and r >= SCIPY_ROUNDS:
                     continue
-                times[name, j].append(_timed(solvers[name], rungs[j]))
-        evals = {(name, j): solvers[name](rungs[j], counting=True)[1] for name, j in runs}
-        rows += _rows(target, chosen, times, caches, rungs, evals)
+                times[name, k].append(_timed(solvers[name], rungs[k]))
+        rows += _rows(target, chosen, times, caches, rungs)
     return rows
 
 
-def at_target(target, e_a, v_a, e_b, v_b):
-    """``v`` at the error ``target`` on the log-log line through ``(e_a, v_a)`` and
-    ``(e_b, v_b)``, the looser and the tighter rung (``e_a > target >= e_b``)."""
-    if not e_a > target >= e_b > 0:
-        raise ValueError(f"errors {e_a:.3g}, {e_b:.3g} do not bracket the target {target:.3g}")
-    w = math.log(target / e_a) / math.log(e_b / e_a)
-    return math.exp(math.log(v_a) + w * (math.log(v_b) - math.log(v_a)))
-
-
-def _rows(target, chosen, times, caches, rungs, evals):
+def _rows(target, chosen, times, caches, rungs):
     rows = []
-    med = {key: statistics.median(v) for key, v in times.items()}
-    cost, nev = {}, {}
-    for name, k in chosen.items():
-        e_a, e_b = caches[name][k - 1][0], caches[name][k][0]
-        cost[name] = at_target(target, e_a, med[name, k - 1], e_b, med[name, k])
-        nev[name] = at_target(target, e_a, evals[name, k - 1], e_b, evals[name, k])
-    print(f"  matched uy error <= {target:.0e} m, wall ms per {T_END} s simulated "
-          f"(median [min-max] over {ROUNDS} interleaved rounds, SciPy {SCIPY_ROUNDS}; "
-          "'at target': log-log between the bracketing rungs):", flush=True)
-    print(f"    {'solver':<18} {'rtol':>8} {'err uy':>9} {'looser':>9} {'median':>8} "
-          f"{'spread':>13} {'evals':>7} {'at target':>9} {'evals':>7} {'ns/eval':>7} "
-          f"{'DOPRI5/it':>9} {'DOP853/it':>9}")
-    for name, k in chosen.items():
-        err, steps = caches[name][k]
-        v = times[name, k]
+    cost, nev, sd, per = {}, {}, {}, {}
+    for name, ks in chosen.items():
+        errs = [caches[name][k][0] for k in ks]
+        nev[name], sd[name] = fitted(target, errs, [caches[name][k][1] for k in ks])
+        # wall time per evaluation of each rung's timed copy (copy 0), median over the rungs
+        ns = [statistics.median(times[name, k]) / caches[name][k][3][0] for k in ks]
+        per[name] = statistics.median(ns), min(ns), max(ns)
+        cost[name] = nev[name] * per[name][0]
+    print(f"  matched uy error {target:.0e} m, wall ms per {T_END} s simulated, fitted over "
+          f"the rungs within {HALF} decades (median error of {COPIES} copies a rung; "
+          f"{ROUNDS} interleaved rounds, SciPy {SCIPY_ROUNDS}):", flush=True)
+    print(f"    {'solver':<18} {'rtol range':>17} {'rungs':>5} {'ms':>8} {'evals':>7} "
+          f"{'sd':>5} {'ns/eval':>7} {'[min-max]':>11} {'spread':>6} {'DOPRI5/it':>9} "
+          f"{'DOP853/it':>9}")
+    for name, ks in chosen.items():
         ratios = [cost[b] / cost[name] if b in cost else float("nan") for b in BASE]
-        print(f"    {name:<18} {rungs[k]:8.2g} {err:9.2e} {caches[name][k - 1][0]:9.2e} "
-              f"{med[name, k] * 1e3:8.1f} {min(v) * 1e3:6.1f}-{max(v) * 1e3:<6.1f} "
-              f"{evals[name, k]:7d} {cost[name] * 1e3:9.1f} {nev[name]:7.0f} "
-              f"{cost[name] / nev[name] * 1e9:7.0f} {ratios[0]:9.3f} {ratios[1]:9.3f}")
+        spread = statistics.median(max(caches[name][k][2]) / min(caches[name][k][2])
+                                   for k in ks)
+        rr = f"{rungs[ks[0]]:.2g}-{rungs[ks[-1]]:.2g}"
+        lo, hi = per[name][1] * 1e9, per[name][2] * 1e9
+        print(f"    {name:<18} {rr:>17} {len(ks):5d} {cost[name] * 1e3:8.1f} {nev[name]:7.0f} "
+              f"{sd[name]:5.3f} {per[name][0] * 1e9:7.1f} {lo:5.1f}-{hi:<5.1f} "
+              f"{spread:6.2f} {ratios[0]:9.3f} {ratios[1]:9.3f}")
         rows.append({"benchmark": "peers",
-                     "case": f"{name}, 0.5 s paper case, uy error {target:.0e} m (interpolated)",
-                     "value": cost[name] * 1e3, "unit": "ms", "rtol": f"{rungs[k]:.2g}",
-                     "err_uy_m": f"{err:.2e}", "looser_err_uy_m": f"{caches[name][k - 1][0]:.2e}",
-                     "steps": steps, "rung_ms": f"{med[name, k] * 1e3:.1f}",
-                     "spread_ms": f"{min(v) * 1e3:.1f}-{max(v) * 1e3:.1f}",
-                     "looser_ms": f"{med[name, k - 1] * 1e3:.1f}",
-                     "evaluations": f"{nev[name]:.0f}",
-                     "ns_per_evaluation": f"{cost[name] / nev[name] * 1e9:.0f}",
+                     "case": f"{name}, 0.5 s paper case, uy error {target:.0e} m (fitted)",
+                     "value": cost[name] * 1e3, "unit": "ms", "rtol_range": rr,
+                     "rungs": len(ks), "evaluations": f"{nev[name]:.0f}",
+                     "evals_fit_sd": f"{sd[name]:.3f}",
+                     "ns_per_evaluation": f"{per[name][0] * 1e9:.1f}",
+                     "ns_per_evaluation_range": f"{lo:.1f}-{hi:.1f}",
+                     "copies_error_spread": f"{spread:.2f}",
                      "rebdyn_DOPRI5_over_it": f"{ratios[0]:.3f}",
                      "rebdyn_DOP853_over_it": f"{ratios[1]:.3f}"})
     return rows
