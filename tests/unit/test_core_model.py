@@ -113,10 +113,10 @@ def test_a_force_kernel_from_outside_the_package_is_never_run_from_the_disk_cach
 # Values printed by main at commit 2299ef0 (hand-written entries, before the compiled
 # core): simulate(paper_case(force=F), 0.01, SOLVER, SaveAt(every=64)), last saved
 # row: (rows, ux, uy, Fb_y, accepted steps). DOPRI5's since the classical step control
-# (docs/dynamics.md, "What did not help"): the loop before it updated ``facold`` before the PI
-# factor used it; the change moved ux, uy, Fb_y by 6.9e-7, -2.5e-7, -1.4e-6 relative (3.2e-12
-# and 9.6e-12 m, inside rtol 1e-8; from DOP853's values below 3.2e-12 / 3.6e-12 m, before
-# 1.2e-14 / 6.0e-12 m) and the accepted steps 1034 -> 981.
+# (docs/dynamics.md, "DOPRI5's step control"): the loop before it updated ``facold``
+# before the PI factor used it; the change moved ux, uy, Fb_y by 6.9e-7, -2.5e-7, -1.4e-6
+# relative (3.2e-12 and 9.6e-12 m, inside rtol 1e-8; from DOP853's values below 3.2e-12 /
+# 3.6e-12 m, before 1.2e-14 / 6.0e-12 m) and the accepted steps 1034 -> 981.
 PINNED = {
     "rk4_restoring": ("restoring", RK4(), 8, -4.62176531972432e-06, 3.8715128755416774e-05,
                       2842.822470745852, 470),

@@ -1,6 +1,6 @@
 """DOPRI5's step control is the classical one, ``h_new = h min(10, max(0.2, 0.9 err^(-1/5)))``
-with no growth right after a rejection (``integrate/adaptive.py``; docs/dynamics.md, "What did
-not help"): the control of SciPy's RK45, whose tableau, error estimate, RMS norm and first
+with no growth right after a rejection (``integrate/adaptive.py``; docs/dynamics.md, "DOPRI5's
+step control"): the control of SciPy's RK45, whose tableau, error estimate, RMS norm and first
 step (Hairer et al. II.4) are also rebdyn's. On a smooth problem, where rounding does not
 part the two step sequences, rebdyn's compiled loop therefore takes SciPy's accepted and
 rejected steps one for one and saves the same states. The earlier loop (its ``facold``

@@ -74,7 +74,7 @@ ADAPTIVE_METHODS = ("dopri5", "dop853")
 class Adaptive:
     """Compiled adaptive Runge-Kutta with error control and dense output.
 
-    ``method="dopri5"`` (default): Dormand-Prince 5(4), PI step control, 4th
+    ``method="dopri5"`` (default): Dormand-Prince 5(4), classical step control (SciPy's), 4th
     order dense output (7 stages, FSAL: 6 evaluations a step;
     :mod:`rebdyn.integrate.adaptive`). ``method="dop853"``: Hairer's DOP853,
     order 8 with the 5th/3rd-order error estimate, 7th-order dense output

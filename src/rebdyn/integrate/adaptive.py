@@ -7,7 +7,7 @@ FSAL, weighted RMS error norm ``sk = atol + rtol max(|y|, |y_new|)``, and the
 classical step control ``h_new = h min(10, max(0.2, 0.9 err^(-1/5)))`` (no
 growth right after a rejection; the code's ``BETA = 0``, as SciPy's and CyRK's
 RK45: chosen on a work-precision measurement over the Lund PI control
-``beta = 0.04``, docs/dynamics.md, "What did not help"). States at the save
+``beta = 0.04``, docs/dynamics.md, "DOPRI5's step control"). States at the save
 times come from the dense output, forces from the right-hand side there.
 """
 
