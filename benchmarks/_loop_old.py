@@ -29,6 +29,7 @@ from rebdyn.integrate.dop853 import _EXPO, _FACC1, _FACC2, _NS, _NX, _SAFE
 from rebdyn.integrate.model import (
     borrowed,
     keep_alive,
+    model_bind,
     model_check,
     model_make_work,
     model_progress,
@@ -51,6 +52,7 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
     dx = np.empty(n2)
     ys = np.empty(n2)  # dense-output state at a save time
     kst = np.empty(n2)  # the stage being evaluated
+    ctx = model_bind(mid, par, work)  # the shared save_point and initial_step take it
     nsave = t_save.shape[0]
     t = 0.0
     model_rhs(mid, t, y, kst, par, work)
@@ -58,9 +60,9 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
         k[0, i] = kst[i]
     isave = 0
     while isave < nsave and t_save[isave] <= t:
-        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work)
+        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work, ctx)
         isave += 1
-    h = initial_step(mid, 0.2, t_end, y, k[0], rtol, atol, par, work)
+    h = initial_step(mid, 0.2, t_end, y, k[0], rtol, atol, ctx)
     nacc = 0
     nrej = 0
     reject = False
@@ -114,7 +116,7 @@ def _old_dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
                 for j in range(7):
                     r5 += _D[j] * k[j, i]
                 ys[i] = y[i] + th * (ydiff + th1 * (bspl + th * (r4 + th1 * h * r5)))
-            save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
+            save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work, ctx)
             isave += 1
         nacc += 1
         if (nacc & 255) == 0:
@@ -149,6 +151,7 @@ def _old_dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
     cont = np.empty((7, n2))  # F0..F6 of the dense output
     dx = np.empty(n2)
     kst = np.empty(n2)  # the stage being evaluated
+    ctx = model_bind(mid, par, work)  # the shared save_point and initial_step take it
     nsave = t_save.shape[0]
     t = 0.0
     model_rhs(mid, t, y, kst, par, work)
@@ -156,9 +159,9 @@ def _old_dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
         k[0, i] = kst[i]
     isave = 0
     while isave < nsave and t_save[isave] <= t:
-        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work)
+        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work, ctx)
         isave += 1
-    h = initial_step(mid, _EXPO, t_end, y, k[0], rtol, atol, par, work)
+    h = initial_step(mid, _EXPO, t_end, y, k[0], rtol, atol, ctx)
     nacc = 0
     nrej = 0
     reject = False
@@ -240,7 +243,7 @@ def _old_dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, 
                     conf = cont[3, i] + s * (cont[4, i] + s1 * (cont[5, i] + s * cont[6, i]))
                     ys[i] = y[i] + s * (cont[0, i] + s1 * (cont[1, i] + s * (cont[2, i]
                                                                             + s1 * conf)))
-                save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
+                save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work, ctx)
                 isave += 1
         nacc += 1
         if (nacc & 255) == 0:

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from ._common import LOOP_OPTIONS
-from .model import model_record, model_rhs, model_state_size
+from .model import model_record, model_rhs_bound, model_state_size
 
 __all__ = ["ENTRY_OPTIONS", "save_point", "initial_step"]
 
@@ -30,20 +30,21 @@ ENTRY_OPTIONS = dict(LOOP_OPTIONS, error_model="numpy")
 
 
 @njit(cache=True, inline="always")
-def save_point(mid, k, ts, y, out_x, out_F, out_Fe, dx, par, work):
+def save_point(mid, k, ts, y, out_x, out_F, out_Fe, dx, par, work, ctx):
     """Store state ``y`` at save index ``k`` with the forces there, from the
-    model's right-hand side at ``(ts, y)`` (the loop's own compiled kernel)."""
-    model_rhs(mid, ts, y, dx, par, work)
+    model's right-hand side at ``(ts, y)`` (the loop's bound call, ``ctx =
+    model_bind(mid, par, work)``)."""
+    model_rhs_bound(mid, ts, y, dx, ctx)
     for i in range(model_state_size(mid)):
         out_x[k, i] = y[i]
     model_record(mid, par, work, k, out_F, out_Fe)
 
 
 @njit(cache=True, inline="always")
-def initial_step(mid, expo, t_end, y, f0, rtol, atol, par, work):
+def initial_step(mid, expo, t_end, y, f0, rtol, atol, ctx):
     """Initial step size, Hairer, Norsett & Wanner's HINIT (*Solving ODEs I*,
     section II.4) with ``expo = 1 / order`` (0.2 for DOPRI5, 1/8 for DOP853),
-    RMS norms."""
+    RMS norms; ``ctx`` the loop's ``model_bind(mid, par, work)``."""
     n2 = y.shape[0]
     dnf = 0.0
     dny = 0.0
@@ -60,7 +61,7 @@ def initial_step(mid, expo, t_end, y, f0, rtol, atol, par, work):
     for i in range(n2):
         y1[i] = y[i] + h * f0[i]
     f1 = np.empty(n2)
-    model_rhs(mid, h, y1, f1, par, work)
+    model_rhs_bound(mid, h, y1, f1, ctx)
     der2 = 0.0
     for i in range(n2):
         sk = atol[i] + rtol * abs(y[i])

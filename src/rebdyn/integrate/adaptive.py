@@ -35,10 +35,11 @@ from ._sums import dopri5_dense, dopri5_err, dopri5_stage
 from .model import (
     borrowed,
     keep_alive,
+    model_bind,
     model_check,
     model_make_work,
     model_progress,
-    model_rhs,
+    model_rhs_bound,
     model_state_size,
 )
 
@@ -76,8 +77,9 @@ def dopri5_loop(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
     size underflow (``xfail`` then holds the last state). ``mid`` is the model
     id, a compile-time constant (:mod:`rebdyn.integrate.model`); ``par`` the
     model's parameters (opaque here), ``out`` the outputs ``(out_x, out_F,
-    out_Fe, xfail)``. The six new stages of a step share one call site (one
-    compiled copy of the force kernel); each writes into the contiguous
+    out_Fe, xfail)``. Every evaluation (the six new stages of a step, the save
+    times, the initial step) is one call of the model's compiled right-hand side
+    (``model_rhs_bound``: one compiled copy of the force kernel); a stage writes into the contiguous
     scratch ``kst``, copied into ``k[st]`` after (faster than a view per stage).
     """
     owned = model_make_work(mid, par)
@@ -99,16 +101,17 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
     dx = np.empty(n2)
     ys = np.empty(n2)  # dense-output state at a save time
     kst = np.empty(n2)  # the stage being evaluated
+    ctx = model_bind(mid, par, work)
     nsave = t_save.shape[0]
     t = 0.0
-    model_rhs(mid, t, y, kst, par, work)
+    model_rhs_bound(mid, t, y, kst, ctx)
     for i in range(n2):
         k[0, i] = kst[i]
     isave = 0
     while isave < nsave and t_save[isave] <= t:
-        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work)
+        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work, ctx)
         isave += 1
-    h = initial_step(mid, 0.2, t_end, y, k[0], rtol, atol, par, work)
+    h = initial_step(mid, 0.2, t_end, y, k[0], rtol, atol, ctx)
     nacc = 0
     nrej = 0
     reject = False
@@ -122,7 +125,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
             h = t_end - t
         for st in range(1, 7):
             dopri5_stage(st, n2, h, y, k, yt)
-            model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
+            model_rhs_bound(mid, t + _C[st] * h, yt, kst, ctx)
             for i in range(n2):
                 k[st, i] = kst[i]
         # yt now holds the 5th-order solution, k[6] its derivative (FSAL)
@@ -154,7 +157,7 @@ def _dopri5_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                 r4 = ydiff - h * k[6, i] - bspl
                 r5 = dopri5_dense(k, i)
                 ys[i] = y[i] + th * (ydiff + th1 * (bspl + th * (r4 + th1 * h * r5)))
-            save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
+            save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work, ctx)
             isave += 1
         nacc += 1
         if (nacc & 255) == 0:

@@ -60,10 +60,11 @@ from ._sums import dop853_b, dop853_dense, dop853_e3, dop853_e5, dop853_stage
 from .model import (
     borrowed,
     keep_alive,
+    model_bind,
     model_check,
     model_make_work,
     model_progress,
-    model_rhs,
+    model_rhs_bound,
     model_state_size,
 )
 
@@ -104,8 +105,10 @@ def dop853_loop(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
     a compile-time constant; ``par`` the model's parameters (opaque here),
     ``out`` ``(out_x, out_F, out_Fe, xfail)``. Every stage
     of a step - the 11 new ones, ``f(t + h, y1)`` of an accepted step and the
-    3 dense-output stages of a step holding a save time - goes through one
-    call site (one compiled copy of the force kernel). Method: module
+    3 dense-output stages of a step holding a save time - is one call of the
+    model's compiled right-hand side (``model_rhs_bound``; the save times and
+    the initial step call it too: one compiled copy of the force kernel in the
+    loop). Method: module
     docstring (Hairer, Norsett & Wanner, code DOP853). A stage writes into the
     contiguous scratch ``kst``, copied into ``k[st]`` after (faster than a view).
     """
@@ -130,16 +133,17 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
     cont = np.empty((7, n2))  # F0..F6 of the dense output
     dx = np.empty(n2)
     kst = np.empty(n2)  # the stage being evaluated
+    ctx = model_bind(mid, par, work)
     nsave = t_save.shape[0]
     t = 0.0
-    model_rhs(mid, t, y, kst, par, work)
+    model_rhs_bound(mid, t, y, kst, ctx)
     for i in range(n2):
         k[0, i] = kst[i]
     isave = 0
     while isave < nsave and t_save[isave] <= t:
-        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work)
+        save_point(mid, isave, t_save[isave], y, out_x, out_F, out_Fe, dx, par, work, ctx)
         isave += 1
-    h = initial_step(mid, _EXPO, t_end, y, k[0], rtol, atol, par, work)
+    h = initial_step(mid, _EXPO, t_end, y, k[0], rtol, atol, ctx)
     nacc = 0
     nrej = 0
     reject = False
@@ -161,7 +165,7 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
         st = 1
         while st < nst:
             dop853_stage(st, n2, h, y, k, yt)
-            model_rhs(mid, t + _C[st] * h, yt, kst, par, work)
+            model_rhs_bound(mid, t + _C[st] * h, yt, kst, ctx)
             for i in range(n2):
                 k[st, i] = kst[i]
             if st == _NS - 1:
@@ -209,7 +213,7 @@ def _dop853_steps(mid, x0, t_end, t_save, rtol, atol, max_steps, par, work, out)
                     conf = cont[3, i] + s * (cont[4, i] + s1 * (cont[5, i] + s * cont[6, i]))
                     ys[i] = y[i] + s * (cont[0, i] + s1 * (cont[1, i] + s * (cont[2, i]
                                                                             + s1 * conf)))
-                save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work)
+                save_point(mid, isave, t_save[isave], ys, out_x, out_F, out_Fe, dx, par, work, ctx)
                 isave += 1
         nacc += 1
         if (nacc & 255) == 0:

@@ -7,12 +7,19 @@ on disk) one machine-code version of the loop per id value, and calls the
 model through the functions below. Each is a Numba ``@overload`` whose typing
 asks :func:`kernels` for the compiled kernels of that id; its impl is compiled
 as a function of its own that LLVM inlines into the loop (``forceinline``):
-no run-time dispatch, no call and no Python call per step.
+no run-time dispatch and no Python call per step. The loops evaluate the
+right-hand side through ``model_rhs_bound``: one direct call per evaluation,
+which runs faster than the inlined body (docs/core.md, "The right-hand side
+as a call").
 
 ===========================================  ===================================
 ``model_make_work(mid, par)``                scratch arrays of the kernels
-``model_rhs(mid, t, x, dx, par, work)``      ``dx = X(x, t)``; the forces of the
+``model_bind(mid, par, work) -> ctx``        once per loop: ``(par, work)`` in a
+                                             stack slot of the loop
+``model_rhs_bound(mid, t, x, dx, ctx)``      ``dx = X(x, t)`` as a call of its own
+                                             (four arguments); the forces of the
                                              evaluated state stay in ``work``
+``model_rhs(mid, t, x, dx, par, work)``      the same, inlined
 ``model_begin_step(mid, t, x, par, work)``   start of an accepted step
 ``model_end_step(mid, x, par, work)``        end of an accepted step
 ``model_check(mid, x, par) -> status``       0 ok, 1 not finite, 2 beyond bounds
@@ -39,13 +46,14 @@ import warnings
 from collections.abc import Callable
 from typing import NamedTuple
 
-from numba import njit, types
+from numba import carray, njit, types
+from numba.core import cgutils
 from numba.core.errors import NumbaIRAssumptionWarning
 from numba.extending import intrinsic, overload
 
 __all__ = ["Kernels", "borrowed", "keep_alive", "encode", "decode", "register_kind", "kernels",
            "model_make_work", "model_rhs", "model_begin_step", "model_end_step", "model_check",
-           "model_record", "model_progress", "model_state_size"]
+           "model_record", "model_progress", "model_state_size", "model_bind", "model_rhs_bound"]
 
 
 # Numba's pedantic SSA check warns about the renamed variables of the kernels inlined
@@ -86,6 +94,48 @@ def borrowed(typingctx, tup):
 @njit(cache=True)
 def keep_alive(owner):
     """Nothing: a use of ``owner`` after a loop that works on :func:`borrowed` views of it."""
+
+
+@intrinsic
+def _stash(typingctx, tup):
+    """A pointer to a copy of ``tup`` in a stack slot of the calling function (made
+    once, in its entry block): valid while that function runs."""
+    if not isinstance(tup, types.BaseTuple):
+        return None
+
+    def codegen(context, builder, sig, args):
+        model = context.data_model_manager[tup]
+        slot = cgutils.alloca_once(builder, model.get_data_type())
+        builder.store(model.as_data(builder, args[0]), slot)
+        return slot
+
+    return types.CPointer(tup)(tup), codegen
+
+
+@intrinsic
+def _unstash(typingctx, ptr):
+    """The tuple that :func:`_stash` stored at ``ptr``."""
+    if not (isinstance(ptr, types.CPointer) and isinstance(ptr.dtype, types.BaseTuple)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        model = context.data_model_manager[ptr.dtype]
+        return model.from_data(builder, builder.load(args[0]))
+
+    return ptr.dtype(ptr), codegen
+
+
+@intrinsic
+def _data(typingctx, arr):
+    """The data pointer of a C-contiguous 1-D float64 array (others do not type)."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.ndim == 1
+            and arr.layout == "C"):
+        return None
+
+    def codegen(context, builder, sig, args):
+        return context.make_array(arr)(context, builder, value=args[0]).data
+
+    return types.CPointer(types.float64)(arr), codegen
 
 
 class Kernels(NamedTuple):
@@ -172,6 +222,19 @@ def model_end_step(mid, x, par, work):  # pragma: no cover
     raise NotImplementedError("compiled code only")
 
 
+@njit(cache=True, inline="always")
+def model_bind(mid, par, work):
+    """``ctx`` for :func:`model_rhs_bound`: a pointer to a copy of ``(par, work)`` in a
+    stack slot of the calling loop (inlined into it in Numba's IR, so that the slot
+    is the loop's own; use ``ctx`` only there)."""
+    return _stash((par, work))
+
+
+def model_rhs_bound(mid, t, x, dx, ctx):  # pragma: no cover
+    """Compiled: :func:`model_rhs` over ``ctx = model_bind(mid, par, work)``, as a call."""
+    raise NotImplementedError("compiled code only")
+
+
 def model_check(mid, x, par):  # pragma: no cover
     """Compiled: the status of state ``x`` (0 ok, 1 not finite, 2 beyond the model's bounds)."""
     raise NotImplementedError("compiled code only")
@@ -223,6 +286,39 @@ def _ov_rhs(mid, t, x, dx, par, work):
 
     def impl(mid, t, x, dx, par, work):
         f(t, x, dx, par, work)
+
+    return impl
+
+
+_BOUND: dict = {}
+
+
+def _bound_rhs(m: int):
+    """The right-hand side of model ``m`` as a function of its own (not inlined):
+    ``(t, x*, dx*, ctx)``: four scalar arguments in place of every field of every
+    array of ``par`` and ``work``."""
+    got = _BOUND.get(m)
+    if got is None:
+        f = kernels(m).rhs
+        n2 = int(kernels(m).size)
+
+        def bound(t, px, pdx, ctx):
+            par, work = _unstash(ctx)
+            f(t, carray(px, (n2,)), carray(pdx, (n2,)), par, work)
+
+        got = _BOUND[m] = njit(error_model="python")(bound)
+    return got
+
+
+@overload(model_rhs_bound, prefer_literal=True, jit_options=_FORCE)
+def _ov_rhs_bound(mid, t, x, dx, ctx):
+    m = _literal(mid)
+    if m is None:
+        return None
+    g = _bound_rhs(m)
+
+    def impl(mid, t, x, dx, ctx):
+        g(t, _data(x), _data(dx), ctx)
 
     return impl
 

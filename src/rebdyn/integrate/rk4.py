@@ -26,12 +26,13 @@ from .model import (
     borrowed,
     keep_alive,
     model_begin_step,
+    model_bind,
     model_check,
     model_end_step,
     model_make_work,
     model_progress,
     model_record,
-    model_rhs,
+    model_rhs_bound,
     model_state_size,
 )
 
@@ -47,9 +48,9 @@ def rk4_loop(mid, x0, dt, nsteps, s_tr, every, par, out):
     (:mod:`rebdyn.integrate.model`); ``par`` the model's parameters (opaque
     here) and ``out`` the outputs ``(out_t, out_x, out_F, out_Fe, xfail)``.
 
-    The four stages run through one call site (one compiled copy of the
-    force kernel): stage ``j`` evaluates at ``x_s + a_j g_(j-1)`` and
-    contributes ``b_j g_j`` (Eqs. 22-23)."""
+    The four stages run through one call of the model's compiled right-hand
+    side (``model_rhs_bound``, one compiled copy of the force kernel): stage
+    ``j`` evaluates at ``x_s + a_j g_(j-1)`` and contributes ``b_j g_j`` (Eqs. 22-23)."""
     owned = model_make_work(mid, par)
     res = _rk4_steps(mid, x0, dt, nsteps, s_tr, every, borrowed(par), borrowed(owned), out)
     keep_alive(owned)
@@ -66,6 +67,7 @@ def _rk4_steps(mid, x0, dt, nsteps, s_tr, every, par, work, out):
     xs = x0.copy()
     k = np.empty(n2)
     acc = np.empty(n2)
+    ctx = model_bind(mid, par, work)
     isave = 0
     for s in range(nsteps + 1):
         t = s * dt
@@ -74,7 +76,7 @@ def _rk4_steps(mid, x0, dt, nsteps, s_tr, every, par, work, out):
         model_begin_step(mid, t, x, par, work)
         for j in range(4):
             ts = t if j == 0 else ((s + 1) * dt if j == 3 else t + 0.5 * dt)
-            model_rhs(mid, ts, xs, k, par, work)
+            model_rhs_bound(mid, ts, xs, k, ctx)
             if j == 0:
                 if s >= s_tr and (s - s_tr) % every == 0:
                     out_t[isave] = t
