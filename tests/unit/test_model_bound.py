@@ -56,7 +56,7 @@ def _assert_same(got):
 @pytest.fixture(scope="module")
 def single():
     s = paper_case()
-    packed, x0 = pack(s, 2, np.zeros(5), np.zeros(5))
+    packed, _ = pack(s, 2, np.zeros(5), np.zeros(5))
     return packed
 
 
@@ -85,5 +85,4 @@ def test_supported_rotor_bound_call_is_the_inlined_one(supported, t, q):
     n = len(q) // 2
     x = np.array(q)
     x[n // 2:n] *= 1e-2  # tilts (rad) smaller than the translations' scale times 1/length
-    assert 2 * n == len(x)
     _assert_same(_both(mid, t, x, par))
