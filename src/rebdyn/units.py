@@ -37,6 +37,7 @@ DIMENSIONS = {
     "time": "s",
     "time_step": "s",
     "frequency": "Hz",
+    "rate": "1/s",
     "dimensionless": "",
     "stiffness": "N/m",
 }
@@ -56,7 +57,8 @@ BARE: dict[str, tuple[str | None, str]] = {
     "angular_velocity": ("rpm", "11000 rpm"),
     "time": ("s", "0.1 s"),
     "time_step": (None, "1 us"),
-    "frequency": ("Hz", "0.01 1/s"),
+    "frequency": ("Hz", "100 Hz"),
+    "rate": ("1/s", "0.01 1/s"),
     "dimensionless": ("", "0.5"),
     "stiffness": ("N/m", "1e8 N/m"),
 }
@@ -90,15 +92,44 @@ def _string_si(text: str, dimension: str):
     try:
         if dimension == "dimensionless":
             return float(q.to("dimensionless").magnitude)
+        if dimension in _TURNS:
+            return _turns_si(q, dimension)
         return float(q.to(unit).magnitude)
     except Exception:
         return ("dimension", "dimensionless" if isinstance(q, int | float)
                 else str(q.dimensionality))
 
 
+#: the dimensions of a rate of turning: a shaft speed (SI rad/s) and a
+#: frequency (SI Hz, cycles per second)
+_TURNS = ("angular_velocity", "frequency")
+
+
+def _angle_power(q) -> float:
+    """The power of the angle in ``q``'s root units: 1 for ``rad/s``, ``rpm``,
+    ``deg/s``, ``turn/s``; 0 for ``Hz``, ``1/s``, ``kHz``, ``1/min``."""
+    return float(dict(q.to_root_units().unit_items()).get("radian", 0))
+
+
+def _turns_si(q, dimension: str) -> float:
+    """A speed or a frequency in SI by the turning rule (docs/cli.md): a unit
+    that carries an angle (rad/s, rpm, deg/s) is an angle per time; one that
+    does not (Hz, 1/s, kHz, 1/min) counts revolutions (cycles) per time, so
+    30 Hz = 1800 rpm = 188.5 rad/s as a speed and 1800 rpm = 30 Hz as a
+    frequency. pint alone takes Hz as 1/s = rad/s, 2 pi apart."""
+    power = _angle_power(q)
+    if power == 1:
+        w = float(q.to("rad/s").magnitude)
+        return w if dimension == "angular_velocity" else w / (2.0 * math.pi)
+    if power == 0:
+        f = float(q.to("1/s").magnitude)
+        return f * 2.0 * math.pi if dimension == "angular_velocity" else f
+    raise ValueError(f"an angle to the power {power:g}")
+
+
 def _what(dimension: str) -> str:
     what = {"time_step": "time step", "dimensionless": "number",
-            "angular_velocity": "speed"}.get(
+            "angular_velocity": "speed", "rate": "rate (1/time)"}.get(
         dimension, dimension.replace("_", " "))
     return ("an " if what[0] in "aeiou" else "a ") + what
 

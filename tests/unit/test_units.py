@@ -73,7 +73,7 @@ def test_cached_parse_gives_the_uncached_value(x, unit):
 READING = {
     "length": None, "time_step": None, "force": 1.0, "moment": 1.0, "mass": 1.0,
     "inertia": 1.0, "pressure": 1.0, "density": 1.0, "angle": DEG, "angular_velocity": RPM,
-    "time": 1.0, "frequency": 1.0, "dimensionless": 1.0, "stiffness": 1.0,
+    "time": 1.0, "frequency": 1.0, "rate": 1.0, "dimensionless": 1.0, "stiffness": 1.0,
 }
 
 
@@ -173,7 +173,8 @@ CASE_KEYS = {
 WHAT = {"length": ("a length", "5 um"), "mass": ("a mass", "2.14 kg"),
         "inertia": ("an inertia", "2e-4 kg*m^2"), "force": ("a force", "3 kN"),
         "moment": ("a moment", "5 N*m"), "angular_velocity": ("a speed", "11000 rpm"),
-        "time": ("a time", "0.1 s"), "frequency": ("a frequency", "0.01 1/s"),
+        "time": ("a time", "0.1 s"), "frequency": ("a frequency", "100 Hz"),
+        "rate": ("a rate (1/time)", "0.01 1/s"),
         "angle": ("an angle", "90 deg")}
 
 

@@ -49,14 +49,13 @@ class PaperInputs:
 
 
 def _in_unit(value, unit: str, dimension: str) -> float:
-    """A case value in ``unit`` (a string through pint, a number as SI)."""
-    from ..units import _registry, to_si
+    """A case value in ``unit`` ("rpm" or "deg"), read as the case reader reads
+    it (:func:`rebdyn.units.quantity`: a bare speed rpm, "30 Hz" = 1800 rpm)."""
+    from ..units import quantity
 
-    if isinstance(value, str):
-        return float(_registry().Quantity(value).to(unit).magnitude)
-    si = to_si(value, dimension, unit)
-    return float(_registry().Quantity(si, {"angular_velocity": "rad/s", "angle": "rad"}
-                                      [dimension]).to(unit).magnitude)
+    si = quantity(value, dimension, unit)
+    per_si = {"rpm": 30.0 / math.pi, "deg": 180.0 / math.pi}[unit]
+    return float(f"{si * per_si:.15g}")  # without the last-digit noise of the conversion
 
 
 @lru_cache(maxsize=1)

@@ -196,7 +196,7 @@ class UnbalanceSection(_Section):
 
 class DampingSection(_Section):
     section: ClassVar[str] = "damping"
-    quantities: ClassVar[dict[str, str]] = {"alpha": "frequency", "beta": "time"}
+    quantities: ClassVar[dict[str, str]] = {"alpha": "rate", "beta": "time"}
     non_negative: ClassVar[tuple[str, ...]] = ("alpha", "beta")
     alpha: Num = 0.0
     beta: Num = 0.0

@@ -391,10 +391,15 @@ SPEEDS_HELP = "'START:STOP:COUNT' in rpm (e.g. '0:20000:41') or a list of speeds
 
 
 def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
-    """Speeds in rad/s from ``"0:20000:41"`` (rpm, START >= 0) or a list of values."""
+    """Speeds in rad/s from ``"0:20000:41"`` (rpm, START >= 0), a comma list
+    ``"0, 10000, 200 Hz"`` or a list of values (``[0, "3000 rpm"]``), each
+    value by the unit rule of docs/cli.md (:func:`rebdyn.units.quantity`: a
+    bare number is rpm, 30 Hz = 1800 rpm)."""
     import numpy as np
 
-    if isinstance(spec, str):
+    from ..units import quantity
+
+    if isinstance(spec, str) and ":" in spec:
         parts = spec.split(":")
         try:
             a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
@@ -406,8 +411,13 @@ def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
             raise InputError(f"{key} = {spec!r} is invalid: need 0 <= START < STOP and "
                              f"COUNT >= 2 ({SPEEDS_HELP})")
         return list(np.linspace(a, b, n) * math.pi / 30.0)
+    if isinstance(spec, str):  # a comma list, or one speed
+        spec = [v.strip() for v in spec.split(",")]
+        if not all(spec):
+            raise InputError(f"{key} = {', '.join(spec)!r} is invalid: an empty entry; use "
+                             f"{SPEEDS_HELP}")
     if isinstance(spec, list | tuple) and spec:
-        out = [to_si(v, "angular_velocity", key) for v in spec]
+        out = [quantity(v, "angular_velocity", key) for v in spec]
         if any(not (w >= 0) for w in out):
             raise InputError(f"{key} = {spec!r} is invalid: every speed must be >= 0")
         return out
