@@ -8,6 +8,7 @@ without importing each other (docs/studies.md).
 from __future__ import annotations
 
 import copy
+import re
 import tomllib
 
 import tomli_w
@@ -30,21 +31,72 @@ def toml_literal(value) -> str:
     return tomli_w.dumps({"v": value}).split("=", 1)[1].strip()
 
 
+#: one step of a key path: a name with optional list indices, ``supports[1]``
+_STEP = re.compile(r"^([A-Za-z0-9_-]+)((?:\[\s*-?\d+\s*\])*)$")
+_INDEX = re.compile(r"\[\s*(-?\d+)\s*\]")
+
+
+def _path(item: str, key: str) -> list[str | int]:
+    """``unbalance.planes[0].amount`` -> ``["unbalance", "planes", 0, "amount"]``."""
+    out: list[str | int] = []
+    for part in key.strip().split("."):
+        m = _STEP.match(part.strip())
+        if m is None:
+            raise InputError(f"--set {item!r} is invalid: {part.strip()!r} is not a key or "
+                             "key[index], e.g. loads.fy or supports[1].clearance")
+        out.append(m.group(1))
+        out.extend(int(i) for i in _INDEX.findall(m.group(2)))
+    return out
+
+
+def _shown(path) -> str:
+    return "".join(f"[{p}]" if isinstance(p, int) else (f".{p}" if i else p)
+                   for i, p in enumerate(path))
+
+
+def _step(item: str, node, done: list, p, last: bool, nxt=None):
+    """The child ``p`` of ``node`` (``done``: the path to ``node``); a missing table
+    is created (not a missing list entry)."""
+    where = _shown(done)
+    if isinstance(p, int):
+        if not isinstance(node, list):
+            what = "a table" if isinstance(node, dict) else "a value"
+            raise InputError(f"--set {item!r} is invalid: {where} is {what}, not a list; "
+                             f"write {where}.key")
+        if not 0 <= p < len(node):
+            entries = ("it is empty" if not node else "its one entry is [0]" if len(node) == 1
+                       else f"its {len(node)} entries are [0] to [{len(node) - 1}]")
+            raise InputError(f"--set {item!r} is invalid: index [{p}] is out of range for "
+                             f"{where}: {entries}")
+        return node[p] if not last else None
+    if not isinstance(node, dict):
+        what = "a list" if isinstance(node, list) else "a value"
+        hint = f"; write {where}[0].{p}" if isinstance(node, list) else ""
+        raise InputError(f"--set {item!r} is invalid: {where} is {what}, not a table{hint}")
+    if last:
+        return None
+    if p not in node and isinstance(nxt, int):
+        raise InputError(f"--set {item!r} is invalid: {_shown(done + [p])} is not in the case, "
+                         "so it has no entry to index (set the whole list instead)")
+    return node.setdefault(p, {})
+
+
 def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
-    """Apply ``key.path=value`` overrides to a case mapping (a deep copy)."""
+    """Apply ``key.path=value`` overrides to a case mapping (a deep copy). A step
+    of the path may index a list of tables (``supports[1].clearance``,
+    ``unbalance.planes[0].amount``, ``bearing.defects[0]``); an index out of
+    range is refused in one line, as is an index on a table."""
     out = copy.deepcopy(data)
     for item in overrides or []:
         if "=" not in item:
             raise InputError(f"--set {item!r} is invalid: use key.path=value, e.g. loads.fy='5 kN'")
         key, value = item.split("=", 1)
-        parts = [p.strip() for p in key.strip().split(".") if p.strip()]
-        if len(parts) < 2:
+        path = _path(item, key)
+        if len(path) < 2:
             raise InputError(f"--set {item!r} is invalid: the key needs a section, e.g. loads.fy")
         node = out
-        for p in parts[:-1]:
-            nxt = node.setdefault(p, {})
-            if not isinstance(nxt, dict):
-                raise InputError(f"--set {item!r} is invalid: {p} is not a table")
-            node = nxt
-        node[parts[-1]] = parse_value(value.strip())
+        for i, p in enumerate(path[:-1]):
+            node = _step(item, node, path[:i], p, last=False, nxt=path[i + 1])
+        _step(item, node, path[:-1], path[-1], last=True)
+        node[path[-1]] = parse_value(value.strip())
     return out

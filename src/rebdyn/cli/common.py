@@ -13,7 +13,11 @@ from ..jsonsafe import jsonable
 from ..units import explicit, quantity
 
 __all__ = ["resolve_bearing", "load_vector", "print_json", "angle_deg", "number_or_string",
-           "flag_value", "flag_override", "steps_for_dt", "STEP_LIMITS"]
+           "flag_value", "flag_override", "steps_for_dt", "STEP_LIMITS", "SET_HELP"]
+
+#: the help of every ``--set`` (cases/overrides.py)
+SET_HELP = ("Any case field: key.path=value; a list entry as key[i].field, e.g. "
+            "supports[1].clearance='20 um'.")
 
 #: the bounds of integrator.steps_per_revolution (cases/schema.py)
 STEP_LIMITS = (8, 100_000)

@@ -7,7 +7,7 @@ import math
 import typer
 
 from ..errors import InputError
-from .common import print_json
+from .common import SET_HELP, print_json
 
 
 def continue_cmd(
@@ -16,7 +16,7 @@ def continue_cmd(
         "speed", help="speed (rpm), load (loads.fy, N), clearance (um), eccentricity (um) "
         "or any case field section.key."),
     range_: str = typer.Option(..., "--range", help="START:END in the parameter's unit."),
-    sets: list[str] = typer.Option(None, "--set", help="Case field overrides key.path=value."),
+    sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
     plot: str = typer.Option(None, help="Write the branch figure (png, pdf, svg)."),
     sweep: str = typer.Option(None, help="Overlay a `rebdyn sweep` store (.nc) on --plot."),
     out: str = typer.Option(None, help="Write the branch Dataset (NetCDF, FILE.nc)."),

@@ -6,7 +6,7 @@ import math
 
 import typer
 
-from .common import print_json
+from .common import SET_HELP, print_json
 
 
 def modes_data(case: str, speeds: str | None = None, sets: list[str] | None = None,
@@ -56,7 +56,7 @@ def modes_cmd(
                                "(default: the case's [modes] speeds, else '0:20000:41')."),
     dofs: str = typer.Option(None, help="DOF set: planar, lateral or all (default: the case's)."),
     plot: str = typer.Option(None, help="Write the Campbell diagram (FILE.png, .svg, .pdf)."),
-    sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),
+    sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
     shapes: str = typer.Option(None, help="Flexible cases: write the mode shapes along the "
                                "shaft at the first speed (FILE.png, .svg, .pdf)."),

@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from ..errors import InputError
-from .common import flag_override, flag_value, print_json, steps_for_dt
+from .common import SET_HELP, flag_override, flag_value, print_json, steps_for_dt
 
 case_app = typer.Typer(help="Built-in cases and case files.\n\nExample: rebdyn case show "
                         "wang-zhu-2019 > my-case.toml", no_args_is_help=True)
@@ -90,7 +90,7 @@ def run_cmd(
     duration: str = typer.Option(None, help="Simulated time, e.g. '0.2 s' (a bare number: s)."),
     transient: str = typer.Option(None, help="Initial time not saved, e.g. '0.1 s'."),
     decimate: int = typer.Option(None, help="Save every N-th step."),
-    sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),
+    sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
     out: str = typer.Option(None, help="Write the result as NetCDF (FILE.nc)."),
     csv: str = typer.Option(None, help="Also write the time history as CSV."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON summary object in SI."),
@@ -292,7 +292,7 @@ def case_list() -> None:
 @case_app.command("check")
 def case_check(
     file: str = typer.Argument(..., help="A TOML case file (or built-in name)."),
-    sets: list[str] = typer.Option(None, "--set", help="Overrides key.path=value."),
+    sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
     resolve_objects: bool = typer.Option(
         True, "--resolve/--no-resolve", help="Also build the bearing and system."
     ),

@@ -8,7 +8,7 @@ import time
 import typer
 
 from ..errors import InputError
-from .common import interrupted_study_exit, print_json
+from .common import SET_HELP, interrupted_study_exit, print_json
 
 
 def study_cmd(
@@ -27,7 +27,7 @@ def study_cmd(
     tls_ca_file: str = typer.Option(None, "--tls-ca-file", help="TLS: CA certificate."),
     tls_cert: str = typer.Option(None, "--tls-cert", help="TLS: this client's certificate."),
     tls_key: str = typer.Option(None, "--tls-key", help="TLS: this client's private key."),
-    sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),
+    sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON summary object."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors (and --json)."),
 ) -> None:

@@ -8,7 +8,7 @@ import sys
 import typer
 
 from ..errors import InputError
-from .common import flag_override, print_json, steps_for_dt
+from .common import SET_HELP, flag_override, print_json, steps_for_dt
 
 MODEL_CHOICES = ("restoring", "wang-zhu", "time-varying-stiffness")
 
@@ -46,7 +46,7 @@ def sweep_cmd(
     dt: str = typer.Option(None, "--dt", help="RK4 time step, e.g. '1 us': converted to steps "
                            "per revolution at the highest speed of the sweep."),
     sets: list[str] = typer.Option(
-        None, "--set", help="Any case field: key.path=value, e.g. sweep.duration='0.05 s'."
+        None, "--set", help=SET_HELP
     ),
     workers: int = typer.Option(
         None, help="Processes for the up and down branches when no table is printed "

@@ -95,8 +95,6 @@ def is_signal_study(sc) -> bool:
 
 
 def _label_values(key: str, values) -> list:
-    from ..cases.supports import _si
-
     if not isinstance(values, list):
         raise InputError(f"study.grid.{key} = {values!r} is invalid: give a list of values")
     if not values:
@@ -115,14 +113,13 @@ def _label_values(key: str, values) -> list:
                 raise InputError(f"{where} is invalid: a seed is a whole number >= 0")
             out.append((v, int(v)))
         else:
-            unit, rule = {"width": ("m", "> 0"), "speed": ("rad/s", "> 0"),
-                          "load": ("N", "finite")}[key]
-            if key == "speed" and isinstance(v, str):
-                from ..units import to_si
+            from ..units import quantity
 
-                x = to_si(v, "angular_velocity", f"study.grid.{key}[{k}]")
-            else:
-                x = _si(v, unit, f"study.grid.{key}[{k}]")
+            # the unit rule of docs/cli.md: a bare speed rpm ("30 Hz" = 1800 rpm), a bare
+            # load N, a bare width refused
+            dim, rule = {"width": ("length", "> 0"), "speed": ("angular_velocity", "> 0"),
+                         "load": ("force", "finite")}[key]
+            x = quantity(v, dim, f"study.grid.{key}[{k}]", hint_unit="mm")
             if rule == "> 0" and not x > 0:
                 raise InputError(f"{where} is invalid: it must be > 0")
             out.append((v, float(x)))
