@@ -17,6 +17,9 @@ from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_json
     (["--range", "5000"], "--range '5000' is invalid"),
     (["--range", "5000:6000", "--switch-at", "85x0"], "--switch-at '85x0' is invalid"),
     (["--range", "5000:6000", "--switch-at", "8500", "--no-switch"], "with --no-switch"),
+    (["--range", "3 kg:6000"], "--range '3 kg' is invalid: expected a speed"),
+    (["--range", "5000:6000", "--switch-at", "3 N"], "--switch-at '3 N' is invalid: expected "
+                                                     "a speed"),
 ])
 def test_bad_input_is_one_line(args, fragment):
     assert_one_line_error(rebdyn("continue", "balanced-rotor", *args), fragment)
@@ -38,6 +41,16 @@ def test_json_points_and_store(tmp_path):
     assert len(pts) >= 3
     w0 = 10000 * math.pi / 30
     assert pts[0]["parameter"] == pytest.approx(w0)
+    # the parameter named with its units, in SI and in the range's rpm (issue 28)
+    assert d["parameter_units"] == {"parameter": "rad/s", "parameter_rad_s": "rad/s",
+                                    "parameter_rpm": "rpm"}
+    for p in pts + d["bifurcations"]:
+        assert p["parameter_rad_s"] == p["parameter"]
+        assert p["parameter_rpm"] == pytest.approx(p["parameter"] * 30 / math.pi, rel=1e-14)
+    assert pts[0]["parameter_rpm"] == 10000.0
+    # the branch ends on the range's end, not past it
+    assert pts[-1]["parameter_rpm"] == 10300.0
+    assert max(p["parameter_rpm"] for p in pts) == 10300.0
     for p in pts:
         assert set(p) >= {"parameter", "period", "pp_uy", "multipliers", "stable"}
         mu = np.array([complex(a, b) for a, b in p["multipliers"]])

@@ -62,3 +62,30 @@ def test_time_integration_from_the_period_1_orbit_lands_on_the_period_2_branch(b
     # ... and not the period-1 orbit's
     p1ds = ds.isel(point=np.nonzero(ds.branch.values == 0)[0])
     assert abs(pp / float(p1ds.pp_uy.values[i]) - 1.0) > 0.1
+
+
+def test_the_branches_end_on_the_range_end(branches):
+    """Issue 28: `continue --range 8000:9000` gave points out to 9066 rpm. Every point of
+    both branches lies in [8400, 8700] rpm and each ends on 8700 rpm with an orbit that is
+    periodic there (the step past the end replaced by Newton at 8700 rpm)."""
+    problem, brs = branches
+    for br in brs:
+        lams = [p.lam for p in br.points]
+        assert 8400.0 <= min(lams) and max(lams) <= 8700.0
+        assert br.status == "range" and br.points[-1].lam == 8700.0
+        end = br.points[-1]
+        fld = problem(8700.0)
+        xT, _ = flow(fld, end.x0, 0.0, br.order * fld.period, br.order * fld.steps,
+                     want_phi=False)
+        assert np.max(np.abs(xT - end.x0)) < 1e-6 * np.max(np.abs(end.x0))
+
+
+def test_the_period_2_branch_reports_no_fold_at_its_flip(branches):
+    """Issue 28: the period-2 branch started at the flip reported a "fold" 0.02 rpm from
+    it (its multiplier +1 at the flip, |mu| = 1.0001 at its first points): leaving the
+    flip is not a bifurcation of the period-2 branch."""
+    _, brs = branches
+    pd = [b for b in brs[0].bifurcations if b.kind == PD][0]
+    p2 = brs[1]
+    assert abs(abs(p2.points[0].multipliers[0]) - 1.0) < 1e-3  # born on the circle
+    assert not [b for b in p2.bifurcations if abs(b.lam - pd.lam) < 10.0], p2.bifurcations

@@ -15,7 +15,8 @@ def continue_cmd(
     parameter: str = typer.Option(
         "speed", help="speed (rpm), load (loads.fy, N), clearance (um), eccentricity (um) "
         "or any case field section.key."),
-    range_: str = typer.Option(..., "--range", help="START:END in the parameter's unit."),
+    range_: str = typer.Option(..., "--range", help="START:END in the parameter's unit, or "
+                               "values with a unit, e.g. '30 Hz:150 Hz'."),
     sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
     plot: str = typer.Option(None, help="Write the branch figure (png, pdf, svg)."),
     sweep: str = typer.Option(None, help="Overlay a `rebdyn sweep` store (.nc) on --plot."),
@@ -49,13 +50,18 @@ def continue_cmd(
         raise InputError(f"--ds-max {ds_max} is invalid: it must be in (0, 1]")
     at = None
     if switch_at is not None:
+        from ..periodic.case_branch import range_value
+
         try:
-            at = [float(v) for v in switch_at.split(",")]
+            at = [range_value(v, unit, "--switch-at") for v in switch_at.split(",")]
+        except InputError:
+            raise
         except ValueError:
             at = None
         if not at or not all(math.isfinite(v) for v in at):
             raise InputError(f"--switch-at {switch_at!r} is invalid: use numbers in "
-                             f"{unit or 'the parameter unit'}, comma-separated, e.g. 8500")
+                             f"{unit or 'the parameter unit'} (or values with a unit), "
+                             "comma-separated, e.g. 8500")
         if not switch:
             raise InputError(f"--switch-at {switch_at!r} is invalid with --no-switch: "
                              "it chooses where to switch")

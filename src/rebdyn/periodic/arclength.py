@@ -206,9 +206,35 @@ def refine(make, br, bif, order, sx, sl, dl, tol=1e-8, max_iter=8):
         bif.x0 = got[0][:n] * sx
 
 
+#: a branch born at a bifurcation starts with a multiplier on the unit circle (the
+#: period-2 orbits of a flip: mu = +1 there); no crossing is detected while every point
+#: so far has a multiplier within this distance of the circle (leaving it is not a fold)
+BORN_TOL = 1e-3
+
+
+def _near_circle(mu) -> bool:
+    return bool(np.min(np.abs(np.abs(mu) - 1.0)) < BORN_TOL)
+
+
+def _at_bound(make, xa, la, xb, lb, edge, order, sx):
+    """The orbit at the end ``edge`` of the range between the branch points ``(xa, la)``
+    inside it and ``(xb, lb)`` past it: Newton at the fixed parameter ``edge`` from the
+    linear interpolation; None where it fails (near a fold) or lands farther from the
+    interpolation than the step's length (another orbit)."""
+    w = (edge - la) / (lb - la)
+    guess = xa + w * (xb - xa)
+    try:
+        orb = shoot(make(edge), guess, order=order)
+    except (ComputationError, InputError, np.linalg.LinAlgError):
+        return None
+    if np.linalg.norm((orb.x0 - guess) / sx) > np.linalg.norm((xb - xa) / sx):
+        return None
+    return orb.x0
+
+
 def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5, ds_max=0.1,
                     max_points=400, tol=1e-8, max_iter=8, orbit=None, heading=None,
-                    stop=None, bounds=None, locate=True):
+                    stop=None, bounds=None, locate=True, born=False):
     """Follow the periodic orbits of ``make(lam)`` (a :class:`~.field.Field` factory) from
     ``lam0`` towards ``lam_end``; ``ds`` in units of ``|lam_end - lam0|`` (scaled
     arclength). Returns a :class:`Branch`; stops when ``lam`` leaves the range, after
@@ -217,7 +243,11 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
     ``lam_end``; ``stop(x0, lam)`` true ends the branch after that point (``"joined"``);
     ``bounds`` ``(lo, hi)``: the range the branch may cover, instead of
     ``[lam0, lam_end]``; ``locate``: each bifurcation found is located on the branch
-    (:func:`refine`) instead of interpolated between its two points."""
+    (:func:`refine`) instead of interpolated between its two points; ``born``: the
+    branch starts at a bifurcation, so no crossing is detected while its points still
+    have a multiplier on the circle (:data:`BORN_TOL`). The branch ends at the range's
+    end: a step that lands past it is replaced by the orbit at the end (Newton at that
+    parameter from the interpolation), or dropped where that fails."""
     sl = abs(lam_end - lam0)
     if not sl > 0:
         raise ValueError("continuation: empty parameter range")
@@ -297,6 +327,14 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
         q_rejected = np.inf
         xo, lamo = x, lam
         x, lam = yc[:n] * sx, yc[n] * sl
+        past = lam < lo - 1e-12 * sl or lam > hi + 1e-12 * sl
+        if past:  # end on the range's end, not past it
+            edge = hi if lam > hi else lo
+            xe = _at_bound(make, xo, lamo, x, lam, edge, order, sx)
+            if xe is None:
+                br.status = "range"
+                return br
+            x, lam = xe, edge
         r, M, _ = _residual(make, x, lam, order)
         # rescale to the new orbit's amplitudes; the next predictor is the secant
         sx = _orbit_scale(make(lam), x, order)
@@ -306,15 +344,17 @@ def continue_orbits(make, lam0, lam_end, x_guess, order=1, ds=0.02, ds_min=1e-5,
         br.step_sizes.append(ds)
         br.iterations.append(iters)
         add_point(lam, x, M)
+        born = born and _near_circle(br.points[-2].multipliers)
         nb = len(br.bifurcations)
-        detect(br, len(br.points) - 1, sl)
+        if not born:
+            detect(br, len(br.points) - 1, sl)
         if locate and len(br.bifurcations) > nb:
             refine(make, br, br.bifurcations[-1], order, sx, sl, dl, tol, max_iter)
         if q > Q_SHRINK:
             ds = max(0.5 * ds, ds_min)
         elif iters <= 4 and q < Q_GROW:
             ds = min(ds * 1.5, ds_max)
-        if lam < lo - 1e-12 * sl or lam > hi + 1e-12 * sl:
+        if past:
             br.status = "range"
             return br
         if stop is not None and stop(x, lam):
@@ -491,6 +531,7 @@ def switch_period_doubling(make, branch, bif, lam_end, amplitude=1e-2, **kw):
         end = hi if lam >= bif.lam else lo
         if end != lam:
             return continue_orbits(make, lam, end, orb.x0, order=order, orbit=orb,
-                                   heading=heading, stop=ended, bounds=(lo, hi), **kw)
+                                   heading=heading, stop=ended, bounds=(lo, hi), born=True,
+                                   **kw)
     raise ComputationError(f"branch switching: no period-{order} orbit found near the "
                            f"period doubling at {bif.lam:.6g}")

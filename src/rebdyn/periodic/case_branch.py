@@ -24,7 +24,7 @@ from .flow import flow, flow_states
 from .rotor_field import rotor_field
 from .shooting import shoot
 
-__all__ = ["ALIASES", "parse_range", "parameter_key", "CaseProblem", "case_branches",
+__all__ = ["ALIASES", "parse_range", "range_value", "parameter_key", "CaseProblem", "case_branches",
            "switch_points", "branch_dataset", "branch_json"]
 
 #: alias: (case key, unit in the range, factor to SI, SI unit)
@@ -47,16 +47,41 @@ def parameter_key(name: str):
     return name, "", 1.0, ""
 
 
+#: the range's unit of an alias -> (its dimension, the factor to SI)
+_RANGE_UNITS = {"rpm": ("angular_velocity", math.pi / 30.0), "N": ("force", 1.0),
+                "um": ("length", 1e-6)}
+
+
+def range_value(text: str, unit: str = "", flag: str = "--range") -> float:
+    """One value in the parameter's unit ``unit``: a bare number is in ``unit``; a value
+    with a unit is converted by the unit rule of docs/cli.md (``"30 Hz"`` is 1800 rpm,
+    ``"2 kN"`` 2000 N); ValueError when it is neither."""
+    from ..units import bare_number, quantity
+
+    x = bare_number(text)
+    if x is not None:
+        return x
+    if unit not in _RANGE_UNITS:
+        raise ValueError(text)
+    dim, factor = _RANGE_UNITS[unit]
+    si = quantity(str(text).strip(), dim, flag)
+    return float(f"{si / factor:.15g}")  # without the last-digit noise of the conversion
+
+
 def parse_range(text: str, unit: str = ""):
-    """``(start, end)`` from ``'START:END'`` (numbers in the parameter's unit)."""
+    """``(start, end)`` from ``'START:END'``: numbers in the parameter's unit, or values
+    with a unit (``'30 Hz:150 Hz'``, :func:`range_value`)."""
     parts = str(text).split(":")
     try:
         if len(parts) != 2:
             raise ValueError
-        a, b = float(parts[0]), float(parts[1])
+        a, b = range_value(parts[0], unit), range_value(parts[1], unit)
+    except InputError:  # a value with the wrong unit: its own message
+        raise
     except ValueError:
         raise InputError(f"--range {text!r} is invalid: use START:END, numbers"
-                         + (f" in {unit}" if unit else "") + ", e.g. 5000:30000") from None
+                         + (f" in {unit} or values with a unit" if unit else "")
+                         + ", e.g. 5000:30000") from None
     if not (math.isfinite(a) and math.isfinite(b)) or a == b:
         raise InputError(f"--range {text!r} is empty: START and END must be finite and differ")
     return a, b
@@ -224,20 +249,41 @@ def branch_dataset(problem, branches) -> xr.Dataset:
     return ds
 
 
+def _unit_key(unit: str) -> str:
+    """A JSON key's unit suffix: ``rad/s`` -> ``rad_s``."""
+    return unit.replace("/", "_").replace(" ", "")
+
+
 def branch_json(ds: xr.Dataset) -> dict:
-    """``points`` and ``bifurcations`` (SI) of a branch Dataset."""
+    """``points`` and ``bifurcations`` of a branch Dataset, SI; the parameter in SI
+    (``parameter``) and, named with their units, in SI and in the range's unit
+    (``parameter_rad_s`` and ``parameter_rpm`` for the speed); ``parameter_units``
+    names them."""
+    _, unit, factor, si_unit = parameter_key(ds.attrs["parameter"])
+
+    def named(v: float) -> dict:
+        out = {"parameter": v}
+        if si_unit:
+            out[f"parameter_{_unit_key(si_unit)}"] = v
+        if unit and unit != si_unit:
+            out[f"parameter_{_unit_key(unit)}"] = float(f"{v / factor:.15g}")
+        return out
+
     pts = []
     for i in range(ds.sizes["point"]):
         pts.append({
-            "parameter": float(ds.parameter[i]), "branch": int(ds.branch[i]),
+            **named(float(ds.parameter[i])), "branch": int(ds.branch[i]),
             "period": float(ds.period[i]), "pp_uy": float(ds.pp_uy[i]),
             "multipliers": [[float(a), float(b)] for a, b in
                             zip(ds.multiplier_re[i].values, ds.multiplier_im[i].values,
                                 strict=True)],
             "stable": bool(ds.stable[i]),
         })
-    bifs = [{"kind": str(k), "parameter": float(p), "branch": int(b)} for k, p, b in
+    bifs = [{"kind": str(k), **named(float(p)), "branch": int(b)} for k, p, b in
             zip(ds.bifurcation_kind.values, ds.bifurcation_parameter.values,
                 ds.bifurcation_branch.values, strict=True)]
+    units = {"parameter": si_unit or "as the case key"}
+    units.update({f"parameter_{_unit_key(u)}": u for u in (si_unit, unit) if u})
     return {"case": ds.attrs["case"], "parameter": ds.attrs["parameter_key"],
-            "forcing": ds.attrs["forcing"], "points": pts, "bifurcations": bifs}
+            "parameter_units": units, "forcing": ds.attrs["forcing"], "points": pts,
+            "bifurcations": bifs}

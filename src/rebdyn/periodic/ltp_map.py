@@ -26,14 +26,15 @@ def _setting(key, unit, v):
     return f'{key}="{float(v)!r} {unit}"' if unit else f"{key}={float(v)!r}"
 
 
-def ltp_system(system, where="case"):
+def ltp_system(system, where="case", steps_per_revolution=256):
     """``(max |mu|, kind)`` of the homogeneous linearisation of a built ``system`` at its
     constant speed: the monodromy over one roller-pass period ``1/fb`` from the
     variational equations of :mod:`.flow` (the same from any state: the model is affine in
     ``u``). ``kind``: ``stable``, ``flip`` (a real multiplier below -1, a 1/2-subharmonic
     parametric resonance), ``real`` (above +1) or ``complex``. The system must have the
     affine table (the ``wang-zhu`` equilibrium reading, or ``linear``); its unbalance is
-    left out (it only forces the linear system)."""
+    left out (it only forces the linear system). ``steps_per_revolution``: the RK4 steps
+    of the flow per shaft revolution (the case's ``integrator.steps_per_revolution``)."""
     import dataclasses
 
     from ..errors import InputError
@@ -44,7 +45,8 @@ def ltp_system(system, where="case"):
                          "stability map of the linearisation: use model.force = 'wang-zhu' "
                          "with reading = 'equilibrium' (affine in u)")
     unb = dataclasses.replace(system.unbalance, eccentricity=0.0)
-    fld, x0, _ = rotor_field(dataclasses.replace(system, unbalance=unb), where=where)
+    fld, x0, _ = rotor_field(dataclasses.replace(system, unbalance=unb),
+                             steps_per_revolution=steps_per_revolution, where=where)
     _, M = flow(fld, x0, 0.0, fld.period, fld.steps)
     mu = floquet(M)
     rho = float(np.abs(mu[0]))
@@ -70,7 +72,9 @@ def ltp_map(case, p1, v1, p2, v2, overrides=None) -> xr.Dataset:
     for i, a in enumerate(v1):
         for j, b in enumerate(v2):
             c, bp = read_case(case, base + [_setting(k1, u1, a), _setting(k2, u2, b)])
-            rho[i, j], kind[i, j] = ltp_system(resolve(c, bp).system, where=f"case {case!r}")
+            rho[i, j], kind[i, j] = ltp_system(
+                resolve(c, bp).system, where=f"case {case!r}",
+                steps_per_revolution=c.integrator.steps_per_revolution)
     return xr.Dataset(
         {"spectral_radius": ((p1, p2), rho), "stable": ((p1, p2), rho <= 1 + 1e-6),
          "kind": ((p1, p2), kind.astype(str))},

@@ -115,10 +115,11 @@ def _ltp_unit(task: dict, unit: dict) -> dict:
     from ..continuation import _frequencies, point_system
     from ..periodic.ltp_map import ltp_system
 
-    ctx, _ = _context(task, tuple(unit["overrides"]))
+    ctx, case = _context(task, tuple(unit["overrides"]))
     omega = float(unit["speeds"][0])
     system = point_system(ctx, omega)
-    rho, kind = ltp_system(system, where="study point " + json.dumps(unit["overrides"]))
+    rho, kind = ltp_system(system, where="study point " + json.dumps(unit["overrides"]),
+                           steps_per_revolution=case.integrator.steps_per_revolution)
     fs, fb = _frequencies(system, omega)
     row = {name: [float("nan")] for name in VARIABLES}
     row.update(fs=[fs], fb=[fb], speed=[omega], kind=[kind], error=[""],
