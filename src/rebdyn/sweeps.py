@@ -82,11 +82,9 @@ def sweep_speeds(spec, key: str = "--speeds", bare: str = "rad/s") -> np.ndarray
     ``"rpm"`` for the values of a case file (the rule of docs/cli.md)."""
     from .cases import parse_speed_list
 
-    if isinstance(spec, str) and "," in spec:
+    if isinstance(spec, str) and ":" not in spec:  # a comma list, or one speed
         items = [s.strip() for s in spec.split(",") if s.strip()]
         spec = [f"{s} rpm" if _is_number(s) else s for s in items]
-    elif isinstance(spec, str) and ":" not in spec and _is_number(spec.strip()):
-        spec = [f"{spec.strip()} rpm"]
     elif isinstance(spec, int | float) and not isinstance(spec, bool):
         spec = [float(spec)]
     elif isinstance(spec, np.ndarray):

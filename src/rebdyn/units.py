@@ -21,7 +21,7 @@ import math
 
 from .errors import InputError
 
-__all__ = ["to_si", "quantity", "explicit", "bare_number", "shown", "DIMENSIONS", "BARE"]
+__all__ = ["to_si", "quantity", "explicit", "bare_number", "shown", "rpm", "DIMENSIONS", "BARE"]
 
 #: Names of the physical dimensions accepted by :func:`to_si`, with SI unit.
 DIMENSIONS = {
@@ -284,6 +284,13 @@ def _bare_or_string(value, dimension, name, hint_unit, advice) -> float:
         # the same conversion as the string with its unit, to the last bit
         return _from_string(f"{x!r} {unit}", dimension, name)
     return x
+
+
+def rpm(value, name: str) -> float:
+    """A user's speed in rpm by the rule (a bare number is rpm, ``"30 Hz"`` is
+    1800): the ends of a ``START:STOP:COUNT`` range."""
+    w = quantity(value.strip() if isinstance(value, str) else value, "angular_velocity", name)
+    return float(f"{w * 30.0 / math.pi:.15g}")
 
 
 def explicit(value, dimension: str) -> str:

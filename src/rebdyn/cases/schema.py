@@ -16,7 +16,7 @@ from typing import Any, ClassVar, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..errors import InputError
-from ..units import quantity, shown
+from ..units import quantity, rpm, shown
 from .study_fields import check_study_fields
 
 __all__ = ["Case", "StudySection", "SPEED_RANGE_HELP", "parse_speed_list"]
@@ -268,7 +268,10 @@ def parse_speed_list(spec, key: str = "sweep.speeds") -> list[float]:
         if len(parts) != 3:
             raise InputError(f"{key} = {spec!r} is invalid: use {SPEED_RANGE_HELP}")
         try:
-            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+            n = int(parts[2])
+            a, b = rpm(parts[0], key), rpm(parts[1], key)  # "30 Hz" is 1800 rpm
+        except InputError:
+            raise
         except ValueError:
             raise InputError(f"{key} = {spec!r} is invalid: use {SPEED_RANGE_HELP}") from None
         if not (0 < a < b and n >= 2):

@@ -397,14 +397,17 @@ def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
     bare number is rpm, 30 Hz = 1800 rpm)."""
     import numpy as np
 
-    from ..units import quantity
+    from ..units import quantity, rpm
 
     if isinstance(spec, str) and ":" in spec:
         parts = spec.split(":")
         try:
-            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
             if len(parts) != 3:
                 raise ValueError
+            n = int(parts[2])
+            a, b = rpm(parts[0], key), rpm(parts[1], key)  # "30 Hz" is 1800 rpm
+        except InputError:
+            raise
         except (ValueError, IndexError):
             raise InputError(f"{key} = {spec!r} is invalid: use {SPEEDS_HELP}") from None
         if not (0 <= a < b and n >= 2 and math.isfinite(b)):

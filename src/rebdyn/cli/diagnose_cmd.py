@@ -59,7 +59,7 @@ def diagnose_cmd(
     speed: str = typer.Option(None, "--speed", help="Shaft speed, e.g. 1797rpm (default: the "
                               "result's; a bare number: rpm)."),
     band: str = typer.Option(None, "--band", help="Demodulation band 'LOW:HIGH' in Hz instead "
-                             "of the kurtogram's."),
+                             "of the kurtogram's, e.g. '2 kHz:4 kHz' (a bare number: Hz)."),
     prewhiten: str = typer.Option("auto", "--prewhiten", help="Cepstrum pre-whitening: on, "
                                   "off, or auto (both, keeping the more conclusive)."),
     plot: str = typer.Option(None, "--plot", help="Write the figure: signal, kurtogram, "
@@ -138,11 +138,13 @@ def diagnose_cmd(
 
 
 def _band(text: str, fs: float) -> tuple[float, float]:
+    """``--band LOW:HIGH`` in Hz: bare numbers Hz, or frequencies with a unit by the
+    unit rule ('2 kHz:4 kHz'; '6000 rpm' is 100 Hz)."""
     lo, sep, hi = text.partition(":")
-    try:
-        a, b = float(lo), float(hi)
-    except ValueError:
-        a = b = float("nan")
+    a = b = float("nan")
+    if sep and lo.strip() and hi.strip():
+        a = flag_value(lo.strip(), "frequency", "--band")
+        b = flag_value(hi.strip(), "frequency", "--band")
     if not sep or not (0 <= a < b <= fs / 2):
         raise InputError(f"--band {text!r} is invalid: it must be 'LOW:HIGH' in Hz with "
                          f"0 <= LOW < HIGH <= fs/2 = {fs / 2:g}")

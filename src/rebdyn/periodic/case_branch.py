@@ -59,12 +59,12 @@ def range_value(text: str, unit: str = "", flag: str = "--range") -> float:
     from ..units import bare_number, quantity
 
     x = bare_number(text)
-    if x is not None:
+    dim, factor = _RANGE_UNITS.get(unit, (None, 1.0))
+    if x is not None and dim in (None, "length"):  # a bare length: in the range's unit
         return x
-    if unit not in _RANGE_UNITS:
+    if dim is None:
         raise ValueError(text)
-    dim, factor = _RANGE_UNITS[unit]
-    si = quantity(str(text).strip(), dim, flag)
+    si = quantity(str(text).strip(), dim, flag)  # a bare speed rpm, a bare load N
     return float(f"{si / factor:.15g}")  # without the last-digit noise of the conversion
 
 
