@@ -20,7 +20,7 @@ PY313 ?= $(shell for p in python3.13 $$(pyenv root 2>/dev/null || echo "$${PYENV
 	2>/dev/null && break; done)
 export MPLBACKEND ?= Agg
 
-.PHONY: install demo test bench ross3-env lint clean
+.PHONY: install demo test test-thorough bench ross3-env lint clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -41,6 +41,11 @@ demo: $(PRIMED)
 # default_sigint for the children its workers would otherwise start deaf to Ctrl-C)
 test: $(PRIMED)
 	$(BIN)/python -m pytest -q -n auto --dist worksteal
+
+# the same suite under the randomized hypothesis profile with ten times the examples
+# (tests/hypothesis_profiles.py): run before a change lands; `make test` is derandomized
+test-thorough: $(PRIMED)
+	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -n auto --dist worksteal
 
 $(BENCHED): $(STAMP)
 	if $(BIN)/python -m pip install --quiet -e ".[bench]"; then touch $(BENCHED); else \

@@ -1,19 +1,11 @@
-"""Shared fixtures; hypothesis profile kept short enough for CI."""
+"""Shared fixtures; the hypothesis profiles are in tests/hypothesis_profiles.py."""
 
 import math
-import os
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, settings
 
-settings.register_profile(
-    "ci", max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow]
-)
-settings.register_profile(
-    "thorough", max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow]
-)
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+from . import hypothesis_profiles  # noqa: F401  (registers and loads the profile)
 
 
 @pytest.fixture(scope="session")

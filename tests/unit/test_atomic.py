@@ -20,6 +20,7 @@ from rebdyn.atomic import (
     write_or_keep,
 )
 from rebdyn.errors import InputError
+from tests.hypothesis_profiles import examples
 
 
 @contextlib.contextmanager
@@ -35,7 +36,7 @@ def mode(path) -> int:
     return stat.S_IMODE(os.stat(path).st_mode)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(0, 0o777))
 def test_new_file_mode_follows_the_umask(mask):
     """open(..., "w") creates 0o666 & ~umask; so must an atomic write (it

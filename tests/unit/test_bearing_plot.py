@@ -15,6 +15,7 @@ from rebdyn.bearings import build_model, catalogue, static_analysis, static_equi
 from rebdyn.bearings.stiffness import load_deflection_curve
 from rebdyn.errors import InputError
 from rebdyn.plotting.bearing import load_line, plot_load_line
+from tests.hypothesis_profiles import examples
 
 matplotlib.use("Agg")
 
@@ -39,7 +40,7 @@ def test_pure_radial_load_is_the_papers_curve():
 
 
 @given(alpha=st.floats(-math.pi, math.pi), offset=st.floats(0.0, 1.0))
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=examples(15), deadline=None)
 def test_rotated_load_and_cage_give_the_same_curve(alpha, offset):
     """Rotational symmetry of a radial bearing: the load 3 kN at angle alpha with the cage at
     phi + alpha has the curve of 3 kN along x at phi. The old plot drew the larger of Wx, Wy

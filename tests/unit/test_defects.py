@@ -22,6 +22,7 @@ from rebdyn.integrate import RK4
 from rebdyn.rotor import Rotor
 from rebdyn.simulation import simulate
 from rebdyn.system import Speed, build_system
+from tests.hypothesis_profiles import examples
 
 RPM = 2000.0
 FR = RPM / 60.0
@@ -84,7 +85,7 @@ def _radii(b):
         (b.pitch_diameter - b.element_diameter) / 2
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(name=st.sampled_from(["NU306 ECJ", "6205"]),
        kind=st.sampled_from(["outer", "inner", "element-outer", "element-inner"]),
        width=st.floats(0.05e-3, 1.5e-3), depth=st.floats(0.0, 100e-6),

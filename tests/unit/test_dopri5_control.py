@@ -19,6 +19,7 @@ from rebdyn.integrate import Adaptive, SaveAt, ScipyIVP
 from rebdyn.rotor import Rotor, Unbalance
 from rebdyn.simulation import simulate
 from rebdyn.system import build_system
+from tests.hypothesis_profiles import examples
 
 WS = 1000.0  # rad/s
 REV = 2 * math.pi / WS
@@ -40,7 +41,7 @@ def _both(system, rtol):
     return dp, sp
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=examples(12), deadline=None)
 @given(lg=st.floats(-10.0, -4.0))
 def test_the_steps_are_scipys_rk45(oscillator, lg):
     dp, sp = _both(oscillator, 10.0**lg)

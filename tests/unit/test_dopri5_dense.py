@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from scipy.integrate._ivp.rk import RK45
 
 from rebdyn.integrate.adaptive import _A, _D
+from tests.hypothesis_profiles import examples
 
 
 def hairer_form(y, h, k, th, d=_D):
@@ -25,7 +26,7 @@ def scipy_form(y, h, k, th):
     return y + h * (k @ (RK45.P @ np.array([th, th**2, th**3, th**4])))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), h=st.floats(1e-6, 1.0), th=st.floats(0.0, 1.0))
 def test_same_interpolant_as_scipys_rk45(seed, h, th):
     k = np.random.default_rng(seed).normal(size=7)

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from rebdyn.bearings.linear import LinearBearing
 from rebdyn.errors import InputError
+from tests.hypothesis_profiles import examples
 
 from .flexible_rotors import (  # noqa: E402
     CXX,
@@ -110,7 +111,7 @@ def test_saved_rotor_file_and_segments_give_the_same_matrices(ross_rotor, flex, 
 
 
 # ---- Craig-Bampton ------------------------------------------------------------------------
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=examples(8), deadline=None)
 @given(cutoff=st.floats(2500.0, 60000.0))
 def test_craig_bampton_bounds_and_converges(flex, cutoff):
     """A Ritz reduction: every reduced frequency is >= the full one of the same order, and

@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from rebdyn.bearings import build_model, catalogue
 from rebdyn.bearings import kernels as kn
 from rebdyn.bearings.geometry import Crowning
+from tests.hypothesis_profiles import examples
 
 
 def _slice_sum(m, u, phi):
@@ -58,7 +59,7 @@ MODELS = {"flat": build_model(NU205),
           "crowned": build_model(dataclasses.replace(NU205, crowning=Crowning("logarithmic")))}
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(kind=st.sampled_from(sorted(MODELS)), j0=st.integers(0, 12),
        phi=st.floats(0.0, 2 * math.pi), tilt=st.floats(1e-6, 2e-3), tdir=st.floats(0, 2 * math.pi),
        eps=st.floats(-3e-15, 3e-15), radial=st.floats(0.0, 20e-6))

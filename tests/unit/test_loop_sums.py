@@ -13,6 +13,7 @@ from numba import njit
 from rebdyn.integrate import _sums, _sums_gen
 from rebdyn.integrate import adaptive as a5
 from rebdyn.integrate import dop853_tableau as t8
+from tests.hypothesis_profiles import examples
 
 
 def test_the_module_is_what_the_generator_writes():
@@ -74,7 +75,7 @@ def _full(w, k, i):
 _FINITE = st.floats(-1e12, 1e12, allow_nan=False, allow_subnormal=True)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(arrays(np.float64, (16, 3), elements=_FINITE), st.integers(0, 2))
 def test_literal_sums_are_the_full_row_sums_bit_for_bit(k, i):
     got = _literal(k, i)
@@ -94,7 +95,7 @@ def test_a_stage_sum_is_the_tableau_row_on_unit_vectors():
         assert got.tolist() == want
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(arrays(np.float64, (16, 4), elements=_FINITE), arrays(np.float64, 4, elements=_FINITE),
        st.floats(1e-9, 1.0), st.sampled_from([5, 8]), st.data())
 def test_stage_arguments_are_the_loops_former_ones_bit_for_bit(k, y, h, method, data):

@@ -24,6 +24,7 @@ from rebdyn.integrate.model import (
 from rebdyn.simulation import paper_case
 from rebdyn.supports import Loads, Rotor, Support, SupportedRotor
 from rebdyn.system import pack
+from tests.hypothesis_profiles import examples
 
 
 @njit
@@ -70,7 +71,7 @@ def supported(nu306):
     return sr.model_id(par), par
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(st.floats(0.0, 0.05), st.lists(st.floats(-4e-5, 4e-5), min_size=2, max_size=2),
        st.lists(st.floats(-0.05, 0.05), min_size=2, max_size=2))
 def test_single_bearing_bound_call_is_the_inlined_one(single, t, u, v):
@@ -78,7 +79,7 @@ def test_single_bearing_bound_call_is_the_inlined_one(single, t, u, v):
     _assert_same(_both(single.mid, t, x, single.args))
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(st.floats(0.0, 0.05), st.lists(st.floats(-4e-5, 4e-5), min_size=8, max_size=8))
 def test_supported_rotor_bound_call_is_the_inlined_one(supported, t, q):
     mid, par = supported

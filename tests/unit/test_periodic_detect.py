@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from rebdyn.periodic.arclength import MERGE_POINTS, Branch, Point, detect
 from rebdyn.periodic.floquet import FOLD, NS, floquet, is_stable
+from tests.hypothesis_profiles import examples
 
 
 def _point(lam, M):
@@ -79,7 +80,7 @@ def test_separate_crossings_are_kept():
     assert [b.kind for b in _run(pts, span=25000.0).bifurcations] == [FOLD, FOLD]
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(signs=st.lists(st.booleans(), min_size=2, max_size=30),
        size=st.floats(1e-4, 0.05))
 def test_jitter_about_plus_one_reports_the_net_change(signs, size):

@@ -15,9 +15,10 @@ from rebdyn.periodic import flow, flow_fd_monodromy, shoot
 from rebdyn.periodic.arclength import continue_orbits
 from rebdyn.periodic.floquet import FOLD, NS, PD, classify_crossing
 from rebdyn.periodic.flow import flow_states
+from tests.hypothesis_profiles import examples
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=examples(15), deadline=None)
 @given(zeta=st.floats(0.01, 0.5), w=st.floats(0.5, 3.0), W=st.floats(0.3, 3.0))
 def test_linear_oscillator_multipliers_and_amplitude(zeta, w, W):
     """Multipliers exp(lambda T), lambda = -zeta w +- i w sqrt(1 - zeta^2); amplitude

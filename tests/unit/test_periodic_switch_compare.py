@@ -13,6 +13,7 @@ from rebdyn.periodic.arclength import Bifurcation
 from rebdyn.periodic.case_branch import switch_points
 from rebdyn.periodic.compare import on_stable_branch
 from rebdyn.periodic.floquet import FOLD, NS, PD
+from tests.hypothesis_profiles import examples
 
 
 def _bif(kind, lam):
@@ -29,7 +30,7 @@ def test_switch_points_all_or_the_nearest_flip():
     assert switch_points([_bif(FOLD, 1.0)], [1.0]) == []
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.lists(st.floats(0, 1e4), min_size=1, max_size=8, unique=True),
        st.lists(st.floats(0, 1e4), min_size=1, max_size=4))
 def test_each_value_picks_a_flip_at_the_least_distance(pds, at):

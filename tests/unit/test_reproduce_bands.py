@@ -17,6 +17,7 @@ from rebdyn.reproduce.inputs import INPUTS, Input, apply_inputs, nominal, sample
 from rebdyn.reproduce.runs import model_case
 from rebdyn.reproduce.settings import QUICK
 from rebdyn.simulation import paper_case
+from tests.hypothesis_profiles import examples
 
 TINY = dataclasses.replace(QUICK, name="tiny", duration=0.03, transient=0.015, workers=1)
 STEPS = ("figs08_11",)
@@ -76,7 +77,7 @@ def test_shorter_rollers_are_softer():
     assert b.u_static[1] > a.u_static[1] and b.kbar[1] < a.kbar[1]
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(n=st.integers(1, 12), seed=st.integers(0, 2**31))
 def test_latin_hypercube_is_seeded_stratified_and_in_range(n, seed):
     a = sample_settings(TINY, n, seed)
@@ -168,7 +169,7 @@ def _spring_system(kx, ky, m=2.0):
     return linearise(SupportedRotor(Rotor(m, 0.01, 0.001), (sup,), dofs="planar"))
 
 
-@settings(max_examples=10, deadline=None)
+@settings(max_examples=examples(10), deadline=None)
 @given(kx=st.floats(1e6, 1e8), ratio=st.floats(1.5, 6.0), r=st.floats(1.0, 5.0))
 def test_crossings_of_a_spring_mass_against_closed_forms(kx, ratio, r):
     """Closed forms of the crossings. Known limitation (a fresh-clone CI run found it):

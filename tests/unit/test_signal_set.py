@@ -22,6 +22,7 @@ from rebdyn.study.signal_store import SignalStore, record_dataset, run_signal_st
 from rebdyn.study.signals import plan_signals, unit_case_toml
 from rebdyn.supports_cli import plan_supports
 from rebdyn.supports_run import simulate_supported
+from tests.hypothesis_profiles import examples
 
 from ..integration.cli_helpers import assert_one_line_error, rebdyn_here
 
@@ -258,7 +259,7 @@ def test_kill_9_of_rebdyn_study_then_a_rerun_computes_only_the_rest(tiny, tmp_pa
     assert np.array_equal(a, xr.open_zarr(full / "signals.zarr").a_housing.values)
 
 
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=examples(8), deadline=None)
 @given(kinds=st.lists(st.sampled_from(["outer", "inner", "ball", "none"]), min_size=1,
                       max_size=4, unique=True),
        widths=st.lists(st.sampled_from([0.3, 0.45, 0.6, 0.9]), min_size=1, max_size=3,

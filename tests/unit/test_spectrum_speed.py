@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rebdyn.analysis.spectrum import MIN_REVOLUTIONS, constant_speed_window, spectrum
+from tests.hypothesis_profiles import examples
 
 RATIO = 4.3252  # fb / fs of the NU306 ECJ
 
@@ -69,7 +70,7 @@ def test_ramp_over_the_whole_window_not_labelled():
     ramp=st.floats(0.0, 1.0),
     revs_total=st.floats(4.0, 60.0),
 )
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 def test_window_is_the_constant_end_or_nothing(rpm0, rpm1, ramp, revs_total):
     """The window is labelled only when it holds one speed over >= MIN_REVOLUTIONS turns."""
     w1 = rpm1 * math.pi / 30

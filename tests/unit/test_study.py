@@ -15,6 +15,7 @@ from rebdyn.cases import read_case
 from rebdyn.errors import InputError
 from rebdyn.study import StudyStore, plan_study, run_study, study_hash
 from rebdyn.study.planner import guided_ranges, task_groups
+from tests.hypothesis_profiles import examples
 from tests.paper import paper_toml
 
 CASE = paper_toml("tiny-study", sweep={"speeds": "10000:12000:3", "direction": "both",
@@ -154,7 +155,7 @@ def _list_schedule(tasks, workers, depth=1):
     return finish
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(costs=st.lists(st.floats(1e-4, 0.2), min_size=1, max_size=400),
        workers=st.integers(1, 16), floor=st.floats(0.0, 0.1))
 def test_guided_ranges_end_the_workers_together(costs, workers, floor):

@@ -18,6 +18,7 @@ from rebdyn.rotor import Rotor, Unbalance
 from rebdyn.supports import Housing, Loads, Support, SupportedRotor, UnbalancePlane
 from rebdyn.supports_run import simulate_supported
 from rebdyn.system import build_system, pack
+from tests.hypothesis_profiles import examples
 
 ROTOR = Rotor(10.0, 0.2, 0.05)
 
@@ -134,7 +135,7 @@ def _energy(sup, par, x):
     return 0.5 * v @ M @ v + 0.5 * q @ K @ q - lay.load_vector() @ q
 
 
-@settings(max_examples=5, deadline=None)
+@settings(max_examples=examples(5), deadline=None)
 @given(st.floats(-0.2, -0.05), st.floats(0.05, 0.25), st.floats(200.0, 3000.0))
 def test_energy_is_conserved_with_gyroscopic_coupling_and_no_damping(za, zb, w):
     """Linear supports (one on a housing), no damping, constant speed: the
@@ -223,7 +224,7 @@ def test_paper_bearing_as_one_support_runs_like_the_single_bearing_core(nu306_mo
 
 
 @given(st.floats(100.0, 2000.0), st.floats(-3000.0, 3000.0), st.floats(-math.pi, math.pi))
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=examples(20), deadline=None)
 def test_plane_force_under_a_ramp_is_minus_the_unbalance_mass_acceleration(w0, rate, angle):
     """Under a speed ramp the plane force is -U d^2/dt^2 [cos, sin](theta(t) + a),
     the inertia of the unbalance mass (tangential term included), by central

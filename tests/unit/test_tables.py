@@ -24,6 +24,7 @@ from rebdyn.bearings.tables import (
     write_table_csv,
 )
 from rebdyn.errors import InputError
+from tests.hypothesis_profiles import examples
 
 HALF_GAP = 30e-6  # NU306 ECJ: 60 um diametral clearance
 #: deflection grid: coarse inside the clearance, 1 um from contact onset to 110 um
@@ -36,7 +37,7 @@ N_ANG = 24
 ABS_TOL = 40.0  # N
 REL_TOL = 1.5e-3
 
-SETTINGS = settings(max_examples=150, deadline=None)
+SETTINGS = settings(max_examples=examples(150), deadline=None)
 
 
 @functools.lru_cache(maxsize=1)
