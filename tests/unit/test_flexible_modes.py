@@ -9,11 +9,12 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from rebdyn.bearings.linear import LinearBearing
 from rebdyn.errors import InputError
+from tests.hypothesis_profiles import examples
 
 from .flexible_rotors import CXX, CYY, KXX, KXY, KYX, KYY, import_ross_or_skip
 
@@ -92,11 +93,44 @@ def test_forward_rises_and_backward_falls_with_speed(ross_flex):
     assert {m.whirl for m in a[2:4]} == {"forward", "backward"}
 
 
-@settings(max_examples=6, deadline=None)
+def _whirl_ratio(lin, mode) -> float:
+    """The whirl form over its circular value (+1 a forward circle, -1 a backward one, 0 a
+    straight line): what the whirl label is the sign of."""
+    from rebdyn.analysis.modes import _whirl_form
+    from rebdyn.flexible.modes import _pairs
+
+    sysm = lin.system
+    M = sysm.full_matrices(lin.kbar)[0]
+    pairs = _pairs(len(sysm.rotor.nodes), len(sysm.housings))
+    v = mode.shape
+    h = float(np.real(v.conj() @ _whirl_form(M.shape[0], M, pairs) @ v))
+    circle = 0.5 * sum(M[ix, ix] * (abs(v[ix]) ** 2 + abs(v[iy]) ** 2) for ix, iy, _ in pairs)
+    return h / circle
+
+
+#: the rule of docs/flexible.md, "Reduction": modes below half the highest kept
+#: fixed-interface frequency within CB_RULE of the full model's (measured <= 0.13 %)
+CB_RULE = 2.5e-3
+#: whirl labels compared where both models' orbits are clearly elliptical: the
+#: reduction moves a near-straight orbit's small ratio by more than its own size
+WHIRL_CLEAR = 0.05
+
+
+@settings(max_examples=examples(6), deadline=None)
 @given(cutoff=st.floats(2500.0, 60000.0), speed=st.floats(0.0, 2000.0))
+# a fresh-clone CI run found these two: 37049 rad/s sits just above the fixed-interface pair
+# at 37048.6 rad/s and below its 0.6 %-distant neighbour at 37281 rad/s (kept apart before
+# the cluster rule: 0.50 % and 0.62 %); 14789.1 splits the pair 14789 / 14845 (1.8 %)
+@example(cutoff=37049.0, speed=707.0)
+@example(cutoff=37049.0, speed=0.0)
+@example(cutoff=14789.1, speed=1250.0)
+@example(cutoff=14789.1, speed=0.0)
+@example(cutoff=2977.2, speed=250.0)
 def test_reduced_modes_follow_the_full_model(ross_flex, cutoff, speed):
     """The accuracy rule of docs/flexible.md on the damped, gyroscopic modes: those below
-    half the highest kept fixed-interface frequency within 0.5 % of the full model's."""
+    half the highest kept fixed-interface frequency within 0.25 % of the full model's, at
+    every cut-off, those that fall on a cluster's edge included; the whirl the same wherever
+    the orbit has a clear sense (|ratio| >= WHIRL_CLEAR in both models)."""
     lin = _lin(ross_flex, cutoff)
     red = modes_at(lin, speed)
     full = modes_at(lin, speed, model="full")
@@ -104,8 +138,41 @@ def test_reduced_modes_follow_the_full_model(ross_flex, cutoff, speed):
     low = [m for m in full if m.frequency < top]
     assert len(low) >= 2
     for r, f in zip(red, low, strict=False):
-        assert r.frequency == pytest.approx(f.frequency, rel=5e-3)
+        assert r.frequency == pytest.approx(f.frequency, rel=CB_RULE)
+        rr, rf = _whirl_ratio(lin, r), _whirl_ratio(lin, f)
+        if min(abs(rr), abs(rf)) >= WHIRL_CLEAR:
+            assert r.whirl == f.whirl, (r.frequency, rr, rf)
+
+
+def test_reduced_whirl_ratio_is_the_full_models_where_it_is_clear(ross_flex):
+    """The whirl comparison above is not vacuous: at 707 rad/s every mode below the rule's
+    bound has the same label and the same whirl ratio (to 1e-2; measured <= 4.4e-3) in both
+    models, and eight of them have a clear sense (the sense is a property of the motion, not
+    of the reduction)."""
+    lin = _lin(ross_flex, 37049.0)
+    top = 0.5 * lin.system.red.modal_frequencies.max() / (2 * np.pi)
+    red, full = modes_at(lin, 707.0), modes_at(lin, 707.0, model="full")
+    low = [m for m in full if m.frequency < top]
+    assert len(low) >= 8
+    clear = 0
+    for r, f in zip(red, low, strict=False):
+        rr, rf = _whirl_ratio(lin, r), _whirl_ratio(lin, f)
+        assert abs(rr - rf) <= 1e-2
         assert r.whirl == f.whirl
+        clear += min(abs(rr), abs(rf)) >= WHIRL_CLEAR
+    assert clear >= 8
+
+
+def test_a_cut_off_never_splits_a_cluster(ross_flex):
+    """A cut-off between two fixed-interface frequencies 0.4 % apart keeps both (CLUSTER),
+    and so the same reduced model as a cut-off just above the pair."""
+    from rebdyn.flexible.reduction import CLUSTER
+
+    a = _lin(ross_flex, 14789.1).system.red.modal_frequencies
+    b = _lin(ross_flex, 14850.0).system.red.modal_frequencies
+    np.testing.assert_array_equal(a, b)
+    assert a.max() == pytest.approx(14844.55, rel=1e-5)
+    assert a.max() / np.sort(a)[-3] - 1 < CLUSTER
 
 
 def test_critical_speed_is_where_the_forward_mode_meets_1x(ross_rotor, ross_flex):

@@ -68,9 +68,14 @@ class Reduced:
         return int(hit[0])
 
 
+#: fixed-interface frequencies within this fraction of the highest kept one are kept with it
+CLUSTER = 0.02
+
+
 def craig_bampton(rotor: FlexibleRotor, boundary_nodes, cutoff: float) -> Reduced:
     """Reduce ``rotor`` keeping ``boundary_nodes`` physical and the fixed-interface modes
-    up to ``cutoff`` (rad/s); one line each for a node that does not exist and for a
+    up to ``cutoff`` (rad/s), and with the highest of them any within :data:`CLUSTER` above
+    it (a cut-off never splits a cluster); one line each for a node that does not exist and for a
     cut-off below the first fixed-interface mode (nothing to keep)."""
     nodes = sorted({rotor.check_node(b, "support node") for b in boundary_nodes})
     if not nodes:
@@ -97,6 +102,13 @@ def craig_bampton(rotor: FlexibleRotor, boundary_nodes, cutoff: float) -> Reduce
                 f"fixed-interface mode, {w[0]:.6g} rad/s ({w[0] / (2 * np.pi):.6g} Hz): it must "
                 "be above it (several times the highest frequency of interest)"
             )
+        # a cut-off inside a cluster keeps the whole cluster (CLUSTER): keeping one of two
+        # fixed-interface shapes a fraction of a percent apart and dropping the other costs
+        # up to 1.8 % on modes far below the cut-off (docs/flexible.md, "Reduction")
+        last = int(np.flatnonzero(keep)[-1])
+        while last + 1 < len(w) and w[last + 1] <= w[last] * (1.0 + CLUSTER):
+            last += 1
+        keep[: last + 1] = True
         freqs = w[keep]
         phi = phi[:, keep]
         T = np.zeros((n, len(b) + phi.shape[1]))
