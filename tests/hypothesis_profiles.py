@@ -1,5 +1,4 @@
-"""The suite's two hypothesis profiles (docs/index.md, "Tests"; issue: a suite that
-fails at random blocks every landing).
+"""The suite's two hypothesis profiles (docs/index.md, "Tests").
 
 - ``ci`` (the default, ``make test`` and CI): **derandomized**. The examples are a
   fixed function of each test's source, so the same tree gives the same verdict on
