@@ -18,7 +18,7 @@ def plan_supports(sc, base):
     every refusal (one line) before any compilation."""
     from .cases.supports import build_supported_rotor
     from .supports_rhs import FORCE_MODELS
-    from .units import to_si
+    from .units import quantity
 
     if sc.model.force not in FORCE_MODELS:
         raise InputError(f"model.force = {sc.model.force!r} is invalid with [[supports]]: a "
@@ -34,17 +34,17 @@ def plan_supports(sc, base):
         raise InputError(f"speed.{unknown[0]} is unknown: use shaft, end and ramp_time")
     if "shaft" not in sc.speed:
         raise InputError("speed.shaft is missing: a run needs a shaft speed, e.g. '6000 rpm'")
-    w0 = to_si(sc.speed["shaft"], "angular_velocity", "speed.shaft")
-    w1 = to_si(sc.speed.get("end", sc.speed["shaft"]), "angular_velocity", "speed.end")
-    T = to_si(sc.speed.get("ramp_time", 0.0), "time", "speed.ramp_time")
+    w0 = quantity(sc.speed["shaft"], "angular_velocity", "speed.shaft")
+    w1 = quantity(sc.speed.get("end", sc.speed["shaft"]), "angular_velocity", "speed.end")
+    T = quantity(sc.speed.get("ramp_time", 0.0), "time", "speed.ramp_time")
     for key, v in (("speed.shaft", w0), ("speed.end", w1)):
         if not v > 0:
             raise InputError(f"{key} = {v * RPM:.6g} rpm is invalid: it must be > 0")
     if T < 0 or (w1 != w0 and T <= 0):
         raise InputError(f"speed.ramp_time = {T!r} s is invalid: a ramp from speed.shaft to "
                          "speed.end needs a ramp_time > 0")
-    duration = to_si(sc.run.duration, "time", "run.duration")
-    transient = to_si(sc.run.transient, "time", "run.transient")
+    duration = quantity(sc.run.duration, "time", "run.duration")
+    transient = quantity(sc.run.transient, "time", "run.transient")
     if not duration > 0:
         raise InputError(f"run.duration = {sc.run.duration!r} is invalid: it must be > 0 s")
     if not 0 <= transient < duration:
@@ -61,7 +61,7 @@ def plan_supports(sc, base):
                 method=sc.integrator.method, rtol=sc.integrator.rtol, atol=sc.integrator.atol)
     m = sc.measurement
     if m is not None:
-        fs = to_si(m.sampling_rate, "frequency", "measurement.sampling_rate")
+        fs = quantity(m.sampling_rate, "frequency", "measurement.sampling_rate")
         if not fs > 0:
             raise InputError(f"measurement.sampling_rate = {m.sampling_rate!r} is invalid: it "
                              "must be > 0 Hz")

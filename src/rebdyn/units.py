@@ -40,6 +40,9 @@ DIMENSIONS = {
     "rate": "1/s",
     "dimensionless": "",
     "stiffness": "N/m",
+    "damping": "N*s/m",
+    "unbalance": "kg*m",
+    "acceleration": "m/s**2",
 }
 
 #: The bare-number rule (docs/cli.md): dimension -> (the unit a bare number is
@@ -61,10 +64,13 @@ BARE: dict[str, tuple[str | None, str]] = {
     "rate": ("1/s", "0.01 1/s"),
     "dimensionless": ("", "0.5"),
     "stiffness": ("N/m", "1e8 N/m"),
+    "damping": ("N*s/m", "300 N*s/m"),
+    "unbalance": ("kg*m", "20 g*mm"),
+    "acceleration": ("m/s**2", "2 m/s^2"),
 }
 
 #: how a bare number's unit is written in a message and an explicit value
-_UNIT_TEXT = {"N*m": "N*m", "kg*m**2": "kg*m^2", "kg/m**3": "kg/m^3"}
+_UNIT_TEXT = {"N*m": "N*m", "kg*m**2": "kg*m^2", "kg/m**3": "kg/m^3", "m/s**2": "m/s^2"}
 
 
 @functools.lru_cache(maxsize=1)
@@ -128,7 +134,7 @@ def _turns_si(q, dimension: str) -> float:
 
 
 def _what(dimension: str) -> str:
-    what = {"time_step": "time step", "dimensionless": "number",
+    what = {"time_step": "time step", "dimensionless": "number", "damping": "damping coefficient",
             "angular_velocity": "speed", "rate": "rate (1/time)"}.get(
         dimension, dimension.replace("_", " "))
     return ("an " if what[0] in "aeiou" else "a ") + what

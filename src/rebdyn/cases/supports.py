@@ -3,7 +3,9 @@
 A case that lists ``[[supports]]`` is read here; one with a single
 ``[bearing]`` table by :mod:`rebdyn.cases.schema` (and
 :func:`supported_rotor_from_case` turns it into one support at the centre of
-mass). Values are SI numbers or unit strings, checked when the case is built;
+mass). Values are unit strings or bare numbers read by the unit rule of docs/cli.md
+(a bare speed rpm, a bare angle degrees, a bare length refused), checked when the case
+is built;
 every error is one line naming the key (``supports[1].z``), the value and the
 rule.
 """
@@ -19,7 +21,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..errors import InputError
-from ..units import to_si
+from ..units import quantity
 
 __all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
            "supported_rotor_from_case", "parse_modes_speeds", "supports_builtin_names",
@@ -116,8 +118,16 @@ class UnbalanceTable(_Strict):
 
 
 class DampingTable(_Strict):
-    alpha: float = Field(0.0, ge=0)
-    beta: float = Field(0.0, ge=0)
+    alpha: Num = 0.0  # a rate (1/s), >= 0
+    beta: Num = 0.0  # a time (s), >= 0
+
+    def si(self, name: str) -> float:
+        """``alpha`` or ``beta`` in SI by the unit rule, refused if negative."""
+        v = getattr(self, name)
+        x = _q(v, {"alpha": "rate", "beta": "time"}[name], f"damping.{name}")
+        if not x >= 0:
+            raise InputError(f"damping.{name} = {v!r} is invalid: it must be >= 0")
+        return x
 
 
 class ModelTable(_Strict):
@@ -178,22 +188,26 @@ class SupportsCase(_Strict):
         return self
 
 
-def _si(value, unit: str, key: str) -> float:
-    """SI float of a number or a unit string in any unit convertible to ``unit``."""
-    if isinstance(value, bool):
-        raise InputError(f"{key} = {value!r} is invalid: it must be a number or a unit string")
-    if isinstance(value, int | float):
-        x = float(value)
-    else:
-        from ..units import _registry
+#: the dimension of rebdyn.units a unit names (the unit the callers of :func:`_si` give)
+_DIMENSION_OF = {
+    "m": "length", "kg": "mass", "kg*m**2": "inertia", "kg m^2": "inertia",
+    "kg/m**3": "density", "kg/m^3": "density", "Pa": "pressure", "N/m": "stiffness",
+    "N*s/m": "damping", "kg*m": "unbalance", "kg m": "unbalance", "m/s**2": "acceleration",
+    "rad/s": "angular_velocity", "rad": "angle", "s": "time",
+}
 
-        try:
-            x = float(_registry().Quantity(value).to(unit).magnitude)
-        except Exception:
-            raise InputError(f"{key} = {value!r} is invalid: it must be in {unit}") from None
-    if not math.isfinite(x):
-        raise InputError(f"{key} = {value!r} is invalid: it must be finite")
-    return x
+
+def _si(value, unit: str, key: str) -> float:
+    """SI float of a case value of the dimension of ``unit``, by the unit rule of
+    docs/cli.md (:func:`_q`; ``unit`` names the dimension, not the unit a bare number
+    is read in)."""
+    return _q(value, _DIMENSION_OF[unit], key)
+
+
+def _q(value, dimension: str, key: str) -> float:
+    """A case value in SI by the unit rule of docs/cli.md (:func:`rebdyn.units.quantity`:
+    a bare speed is rpm, a bare angle degrees, a bare length refused with a hint in mm)."""
+    return quantity(value, dimension, key, hint_unit="mm" if dimension == "length" else None)
 
 
 def is_supports_mapping(data: dict) -> bool:
@@ -275,13 +289,13 @@ def _rotor(t: RotorTable):
         raise InputError("rotor.disks needs rotor.shaft = {length, diameter}")
     if t.mass is None:
         raise InputError("rotor: give mass (and inertias), or shaft = {length, diameter}")
-    m = to_si(t.mass, "mass", "rotor.mass")
+    m = _q(t.mass, "mass", "rotor.mass")
     if (t.transverse_inertia is None) != (t.polar_inertia is None):
         raise InputError("rotor: give both transverse_inertia and polar_inertia, or neither")
     if t.transverse_inertia is not None:
-        return Rotor(m, to_si(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
-                     to_si(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
-    d = to_si(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
+        return Rotor(m, _q(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
+                     _q(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
+    d = _q(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
     return Rotor.solid_shaft(m, d), None
 
 
@@ -333,7 +347,7 @@ def build_supported_rotor(case: SupportsCase, base: Path | None = None, dofs: st
     from ..supports import Housing, Loads, PointLoad, Support, SupportedRotor, UnbalancePlane
 
     rotor, ends = _rotor(case.rotor)
-    speed = to_si(case.speed.get("shaft", 0.0), "angular_velocity", "speed.shaft")
+    speed = _q(case.speed.get("shaft", 0.0), "angular_velocity", "speed.shaft")
     supports = []
     for i, t in enumerate(case.supports):
         k = f"supports[{i}]"
@@ -345,22 +359,23 @@ def build_supported_rotor(case: SupportsCase, base: Path | None = None, dofs: st
                         _si(ht.kyy, "N/m", f"{k}.housing.kyy"),
                         _si(ht.cxx, "N*s/m", f"{k}.housing.cxx"),
                         _si(ht.cyy, "N*s/m", f"{k}.housing.cyy"))
-        supports.append(Support(t.name, to_si(t.z, "length", f"{k}.z"), _bearing(i, t, base, speed),
-                                to_si(t.cage_angle, "angle", f"{k}.cage_angle"), h))
+        supports.append(Support(t.name, _q(t.z, "length", f"{k}.z"),
+                                _bearing(i, t, base, speed),
+                                _q(t.cage_angle, "angle", f"{k}.cage_angle"), h))
     lt = case.loads
-    points = tuple(PointLoad(to_si(p.z, "length", f"loads.points[{j}].z"),
-                             *(to_si(getattr(p, c), "force", f"loads.points[{j}].{c}")
+    points = tuple(PointLoad(_q(p.z, "length", f"loads.points[{j}].z"),
+                             *(_q(getattr(p, c), "force", f"loads.points[{j}].{c}")
                                for c in ("fx", "fy", "fz")))
                    for j, p in enumerate(lt.points))
-    loads = Loads(tuple(to_si(getattr(lt, c), "force", f"loads.{c}") for c in ("fx", "fy", "fz")),
-                  tuple(to_si(getattr(lt, c), "moment", f"loads.{c}") for c in ("mx", "my")),
+    loads = Loads(tuple(_q(getattr(lt, c), "force", f"loads.{c}") for c in ("fx", "fy", "fz")),
+                  tuple(_q(getattr(lt, c), "moment", f"loads.{c}") for c in ("mx", "my")),
                   points, lt.gravity)
-    planes = tuple(UnbalancePlane(to_si(p.z, "length", f"unbalance.planes[{j}].z"),
+    planes = tuple(UnbalancePlane(_q(p.z, "length", f"unbalance.planes[{j}].z"),
                                   _si(p.amount, "kg*m", f"unbalance.planes[{j}].amount"),
-                                  to_si(p.angle, "angle", f"unbalance.planes[{j}].angle"))
+                                  _q(p.angle, "angle", f"unbalance.planes[{j}].angle"))
                    for j, p in enumerate(case.unbalance.planes))
     return SupportedRotor(rotor, supports, loads, dofs or case.model.dofs, ends, planes,
-                          case.damping.alpha, case.damping.beta)
+                          case.damping.si("alpha"), case.damping.si("beta"))
 
 
 def supported_rotor_from_case(case, base: Path | None = None, dofs: str | None = None):
@@ -397,7 +412,7 @@ def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
     bare number is rpm, 30 Hz = 1800 rpm)."""
     import numpy as np
 
-    from ..units import quantity, rpm
+    from ..units import rpm
 
     if isinstance(spec, str) and ":" in spec:
         parts = spec.split(":")
@@ -420,7 +435,7 @@ def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
             raise InputError(f"{key} = {', '.join(spec)!r} is invalid: an empty entry; use "
                              f"{SPEEDS_HELP}")
     if isinstance(spec, list | tuple) and spec:
-        out = [quantity(v, "angular_velocity", key) for v in spec]
+        out = [_q(v, "angular_velocity", key) for v in spec]
         if any(not (w >= 0) for w in out):
             raise InputError(f"{key} = {spec!r} is invalid: every speed must be >= 0")
         return out

@@ -5,7 +5,7 @@ A case names its rotor in one of two ways, and its supports by node::
     [rotor]
     ross = "rotor.toml"            # a rotor saved by ross.Rotor.save (relative to the case)
     # or rebdyn's own description, assembled by ROSS's elements:
-    # segments = [[0.6, 0.05]]     # (length, outer diameter[, inner diameter]), m
+    # segments = [["600 mm", "50 mm"]]   # (length, outer diameter[, inner diameter])
     # elements = 6                 # elements per segment
     # disks = [{node = 3, mass = 32.6, polar_inertia = 0.33, diametral_inertia = 0.18}]
     # density, young, poisson     (steel by default)
@@ -19,8 +19,10 @@ A case names its rotor in one of two ways, and its supports by node::
     designation = "NU205 ECP"      # or file, table, definition, linear = {kxx = ...}
 
 Plus ``[loads] gravity``, ``[[unbalance]] node/amount/angle``, ``[damping] alpha, beta,
-zeta`` and ``[run] speed, speed_end, t_end, method, dt, every``; numbers are SI or unit
-strings; every error is one line naming the key, the value and the rule.
+zeta`` and ``[run] speed, speed_end, t_end, method, dt, every``; values are unit strings
+or bare numbers read by the unit rule of docs/cli.md (a bare speed rpm, a bare angle
+degrees, a bare length or time step refused with a hint); every error is one line naming
+the key, the value and the rule.
 """
 
 from __future__ import annotations
@@ -187,12 +189,12 @@ def _rotor(t: RotorTable, base):
 
 def build_flexible_system(case: FlexibleCase, base: Path | None = None):
     """The :class:`~rebdyn.flexible.system.FlexibleSystem` of a case."""
-    from ..cases.supports import _bearing, _si
+    from ..cases.supports import _bearing, _q, _si
     from ..supports import Housing
     from .system import FlexibleSystem, FlexSupport, FlexUnbalance
 
     rotor = _rotor(case.rotor, base)
-    speed = _si(case.run.speed, "rad/s", "run.speed")
+    speed = _q(case.run.speed, "angular_velocity", "run.speed")
     sups = []
     for i, t in enumerate(case.supports):
         k = f"supports[{i}]"
@@ -207,11 +209,11 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
                         _si(ht.cxx, "N*s/m", f"{k}.housing.cxx"),
                         _si(ht.cyy, "N*s/m", f"{k}.housing.cyy"))
         sups.append(FlexSupport(t.name, t.node, bearing,
-                                _si(t.cage_angle, "rad", f"{k}.cage_angle"), housing=h))
+                                _q(t.cage_angle, "angle", f"{k}.cage_angle"), housing=h))
     unb = [FlexUnbalance(u.node, _si(u.amount, "kg m", f"unbalance[{i}].amount"),
-                         _si(u.angle, "rad", f"unbalance[{i}].angle"))
+                         _q(u.angle, "angle", f"unbalance[{i}].angle"))
            for i, u in enumerate(case.unbalance)]
-    cutoff = _si(case.reduction.cutoff, "rad/s", "reduction.cutoff")
+    cutoff = _q(case.reduction.cutoff, "angular_velocity", "reduction.cutoff")
     return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
                           alpha=case.damping.alpha, beta=case.damping.beta,
                           zeta=case.damping.zeta)
@@ -219,13 +221,14 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
 
 def run_settings(case: FlexibleCase) -> dict:
     """Keyword arguments of :func:`rebdyn.flexible.simulate` from ``[run]`` (SI)."""
-    from ..cases.supports import _si
+    from ..cases.supports import _q
 
     r = case.run
-    out = {"t_end": _si(r.t_end, "s", "run.t_end"), "speed": _si(r.speed, "rad/s", "run.speed"),
+    out = {"t_end": _q(r.t_end, "time", "run.t_end"),
+           "speed": _q(r.speed, "angular_velocity", "run.speed"),
            "method": r.method, "every": r.every}
     if r.speed_end is not None:
-        out["speed_end"] = _si(r.speed_end, "rad/s", "run.speed_end")
+        out["speed_end"] = _q(r.speed_end, "angular_velocity", "run.speed_end")
     if r.dt is not None:
-        out["dt"] = _si(r.dt, "s", "run.dt")
+        out["dt"] = _q(r.dt, "time_step", "run.dt")
     return out
