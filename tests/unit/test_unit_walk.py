@@ -28,7 +28,7 @@ import typer
 
 import rebdyn.units as units
 from rebdyn.cases import read_case
-from rebdyn.cases.schema import Case, parse_speed_list
+from rebdyn.cases.schema import Case, DefectSection, parse_speed_list
 from rebdyn.cases.study_fields import case_mapping, point_case
 from rebdyn.cli import app, main
 from rebdyn.errors import InputError
@@ -51,6 +51,12 @@ SPELLINGS = {
     "time": (["0.02 s", "20 ms", "0.02"], 0.02),
     "time_step": (["1 us", "1e-6 s", "0.001 ms"], 1e-6),
     "rate": (["0.01 1/s", "0.6 1/min", "0.01"], 0.01),
+    "density": (["7850 kg/m^3", "7.85 g/cm^3", "7850"], 7850.0),
+    "pressure": (["211 GPa", "2.11e11 Pa", "2.11e11"], 2.11e11),
+    "stiffness": (["2e7 N/m", "20 N/um", "2e7"], 2e7),
+    "damping": (["300 N*s/m", "0.3 N*s/mm", "300"], 300.0),
+    "unbalance": (["20 g*mm", "2e-5 kg*m", "2 g*cm", "2e-5"], 2e-5),
+    "acceleration": (["2 m/s^2", "2000 mm/s^2", "2"], 2.0),
 }
 #: dimensions whose bare number is refused (with a hint), not read
 REFUSED_BARE = {"length": "20", "time_step": "20"}
@@ -244,6 +250,7 @@ NEEDS = {
     "rotor.transverse_inertia": ["rotor.polar_inertia=3e-4"],
     "rotor.polar_inertia": ["rotor.transverse_inertia=1e-4"],
     "sweep.duration": ["sweep.transient=0.01"],
+    "run.duration": ["run.transient=0"],
     "bearing.defects[0]": ['bearing.defects=[{kind="outer", width="1 mm", depth="10 um"}]'],
     "bearing.defects[0].width": ['bearing.defects=[{kind="outer", depth="10 um"}]'],
     "bearing.defects[0].angular_width": ['bearing.defects=[{kind="outer", depth="10 um"}]'],
@@ -288,26 +295,198 @@ def _single_si(key, value):
     return node.si(path[-1])
 
 
-def _supports_si(key, value):
-    from rebdyn.cases.supports import build_supported_rotor, read_supports_case
+# -- the other case kinds: [[supports]] (the fault cases too) and flexible ------------------
 
-    sc, base = read_supports_case("two-bearing-rotor", [f"{key}={json.dumps(value)}"])
-    s = build_supported_rotor(sc, base, None)
-    return {"loads.fx": s.loads.force[0], "loads.fy": s.loads.force[1],
-            "loads.fz": s.loads.force[2], "loads.mx": s.loads.moment[0],
-            "loads.my": s.loads.moment[1]}[key]
-
-
-#: THE HOOK for the other case kinds: kind -> (reader of one key's SI value, the keys of
-#: that kind that follow the rule, with their dimension). Issue 28 moves the [[supports]]
-#: and flexible readers onto the rule (another change): add each key here when its reader
-#: follows it, and the walk checks every spelling of it as for a single-bearing key.
-OTHER_KIND_KEYS = {
-    "supports": (_supports_si, {"loads.fx": "force", "loads.fy": "force", "loads.fz": "force",
-                                "loads.mx": "moment", "loads.my": "moment"}),
-    "flexible": (None, {}),
+#: every quantity key of a [[supports]] case, with its dimension (the schema walk below
+#: must find each Num field of rebdyn.cases.supports here, so a new key cannot escape)
+_SUPPORT_FIELDS = {
+    "cage_angle": "angle", "clearance": "length",
+    "housing.mass": "mass", "housing.kxx": "stiffness", "housing.kyy": "stiffness",
+    "housing.cxx": "damping", "housing.cyy": "damping",
+    **{f"defects[0].{k}": d for k, d in DefectSection.quantities.items()},
 }
-KINDS = ["single-bearing", "supports"]  # the kinds walked (a kind with keys in the hook)
+SUPPORTS_KEYS = {
+    "rotor.mass": "mass", "rotor.transverse_inertia": "inertia", "rotor.polar_inertia": "inertia",
+    "rotor.shaft_diameter": "length", "rotor.shaft.length": "length",
+    "rotor.shaft.diameter": "length", "rotor.shaft.density": "density",
+    "rotor.disks[0].position": "length", "rotor.disks[0].diameter": "length",
+    "rotor.disks[0].width": "length", "rotor.disks[0].mass": "mass",
+    "rotor.disks[0].polar_inertia": "inertia", "rotor.disks[0].diametral_inertia": "inertia",
+    "supports[0].z": "length", **{f"supports[0].{k}": d for k, d in _SUPPORT_FIELDS.items()},
+    **{f"loads.{c}": "force" for c in ("fx", "fy", "fz")}, "loads.mx": "moment",
+    "loads.my": "moment", "loads.points[0].z": "length",
+    **{f"loads.points[0].{c}": "force" for c in ("fx", "fy", "fz")},
+    "unbalance.planes[0].z": "length", "unbalance.planes[0].amount": "unbalance",
+    "unbalance.planes[0].angle": "angle", "damping.alpha": "rate", "damping.beta": "time",
+    "speed.shaft": "angular_velocity", "speed.end": "angular_velocity",
+    "speed.ramp_time": "time", "run.duration": "time", "run.transient": "time",
+    "measurement.sampling_rate": "frequency", "measurement.noise": "acceleration",
+    "modes.speeds": "angular_velocity",
+}
+FLEXIBLE_KEYS = {
+    "rotor.segments[0][0]": "length", "rotor.segments[0][1]": "length",
+    "rotor.disks[0].mass": "mass", "rotor.disks[0].polar_inertia": "inertia",
+    "rotor.disks[0].diametral_inertia": "inertia", "rotor.density": "density",
+    "rotor.young": "pressure", "reduction.cutoff": "angular_velocity",
+    **{f"supports[0].{k}": d for k, d in _SUPPORT_FIELDS.items()},
+    "unbalance[0].amount": "unbalance", "unbalance[0].angle": "angle",
+    "run.speed": "angular_velocity", "run.speed_end": "angular_velocity", "run.t_end": "time",
+    "run.dt": "time_step", "modes.speeds": "angular_velocity",
+}
+#: keys in tables the schema types as free mappings (their readers name them)
+_MAPPED = {"speed.shaft", "speed.end", "speed.ramp_time"} | {
+    k for k in SUPPORTS_KEYS if ".defects[0]." in k}
+
+
+def _quantity_fields(cls, prefix=""):
+    """The keys of a pydantic layout whose values are quantities (a number or a unit
+    string, or a list of them), lists of tables as ``key[0]``."""
+    from pydantic import BaseModel
+
+    out = set()
+    for name, field in cls.model_fields.items():
+        t = field.annotation
+        args = {t} if getattr(t, "__origin__", None) is list else set(getattr(t, "__args__", (t,)))
+        key = f"{prefix}{name}"
+        lists = [a for a in args if getattr(a, "__origin__", None) is list]
+        tables = [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+        inner = [getattr(a, "__args__", (None,))[0] for a in lists]
+        if str in args and (float in args or lists):
+            out.add(key)  # Num, or str | list[Num] (modes.speeds)
+        elif tables:
+            out |= _quantity_fields(tables[0], f"{key}.")
+        elif inner and isinstance(inner[0], type) and issubclass(inner[0], BaseModel):
+            out |= _quantity_fields(inner[0], f"{key}[0].")
+        elif inner and getattr(inner[0], "__origin__", None) is list:  # list[list[Num]]
+            out |= {f"{key}[0][0]", f"{key}[0][1]"}
+    return out
+
+
+def test_the_walk_sees_every_key_of_the_supports_and_flexible_layouts():
+    from rebdyn.cases.supports import SupportsCase
+    from rebdyn.flexible.case import FlexibleCase
+
+    assert _quantity_fields(SupportsCase) == set(SUPPORTS_KEYS) - _MAPPED
+    assert _quantity_fields(FlexibleCase) == {k for k in FLEXIBLE_KEYS if ".defects[0]." not in k}
+    assert all(d in SPELLINGS for d in (*SUPPORTS_KEYS.values(), *FLEXIBLE_KEYS.values()))
+
+
+#: the value each reader read, by the name it gave (filled by the fixture ``record``)
+READ: dict = {}
+_STOP = [None]
+
+
+@pytest.fixture
+def record(monkeypatch):
+    """Record every value the one reader reads, by name; stop at ``_STOP[0]``."""
+    real = units._bare_or_string
+
+    def read(value, dimension, name, hint_unit, advice):
+        v = real(value, dimension, name, hint_unit, advice)
+        READ[name] = (dimension, v)
+        if name == _STOP[0]:
+            raise _Read
+        return v
+
+    monkeypatch.setattr(units, "_bare_or_string", read)
+    import rebdyn.flexible.system as fs
+
+    monkeypatch.setattr(fs, "FlexibleSystem", lambda *a, **k: None)  # no reduction: cheap
+    READ.clear()
+
+
+def _name(key):
+    """The name the reader gives a key (a support's bearing table is read as [bearing])."""
+    if ".defects[0]." in key:
+        return "bearing.defects." + key.rsplit(".", 1)[1]
+    return key
+
+
+_DEFECT = 'kind = "outer", depth = "10 um"'
+_MASS_DISK = ['rotor.disks=[{position = "250 mm", mass = "4 kg", '
+              'polar_inertia = "0.01 kg*m^2", diametral_inertia = "0.006 kg*m^2"}]']
+_FLEXIBLE_NEEDS = {
+    "supports[0].defects[0]": [f"supports[0].defects=[{{{_DEFECT}, width = \"1 mm\"}}]"],
+    "supports[0].defects[0].width": [f"supports[0].defects=[{{{_DEFECT}}}]"],
+    "supports[0].defects[0].angular_width": [f"supports[0].defects=[{{{_DEFECT}}}]"],
+    "supports[0].housing": ['supports[0].housing={mass = "1 kg", kxx = "1e8 N/m", '
+                            'kyy = "1e8 N/m"}'],
+}
+_SUPPORTS_NEEDS = {**_FLEXIBLE_NEEDS, "loads.points[0]": ['loads.points=[{z = "0 mm"}]'],
+                   **{f"rotor.disks[0].{k}": _MASS_DISK
+                      for k in ("mass", "polar_inertia", "diametral_inertia")}}
+#: the base of each key: the fault case (mass and inertias, a housing, a defect, the
+#: measurement), the two-bearing rotor (shaft and disks, planes, two supports), a rotor of a
+#: mass and a shaft diameter
+_TWO = ("rotor.shaft", "rotor.disks", "supports[0].z", "supports[0].clearance", "unbalance.",
+        "loads.points", "loads.fz", "loads.mx", "loads.my")
+BASES: dict = {}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _bases(tmp_path_factory):
+    from rebdyn.cases.supports import supports_builtin_text
+
+    text = supports_builtin_text("6205-outer-race")
+    p = tmp_path_factory.mktemp("kinds") / "mass-and-diameter.toml"
+    p.write_text(text.replace("transverse_inertia = 0.01\npolar_inertia = 0.005\n",
+                              'shaft_diameter = "30 mm"\n'), "utf-8")
+    BASES["shaft_diameter"] = str(p)
+
+
+def _with(needs, key, value):
+    return [e for k, v in needs.items() if key.startswith(k) for e in v] + [
+        f"{key}={json.dumps([value] if key == 'modes.speeds' else value)}"]
+
+
+def _read(key, run):
+    """Run the reader ``run``; the value it read for ``key`` (a later refusal of the
+    case, e.g. of a layout the changed value makes invalid, does not matter here)."""
+    READ.clear()
+    _STOP[0] = _name(key)
+    try:
+        run()
+    except _Read:
+        pass
+    except InputError:
+        if _name(key) not in READ:
+            raise
+    dim, v = READ[_name(key)]
+    assert dim == (SUPPORTS_KEYS.get(key) or FLEXIBLE_KEYS[key]), key
+    return v
+
+
+def _supports_si(key, value):
+    from rebdyn.cases.supports import parse_modes_speeds, read_supports_case
+    from rebdyn.supports_cli import plan_supports
+
+    spec = (BASES["shaft_diameter"] if key == "rotor.shaft_diameter" else
+            "two-bearing-rotor" if key.startswith(_TWO) else "6205-outer-race")
+
+    def run():
+        sc, base = read_supports_case(spec, _with(_SUPPORTS_NEEDS, key, value))
+        parse_modes_speeds(sc.modes.speeds)
+        plan_supports(sc, base)
+
+    return _read(key, run)
+
+
+def _flexible_si(key, value):
+    from rebdyn.cases.supports import parse_modes_speeds
+    from rebdyn.flexible.case import build_flexible_system, read_flexible_case, run_settings
+
+    def run():
+        fc, base = read_flexible_case("flexible-rotor", _with(_FLEXIBLE_NEEDS, key, value))
+        run_settings(fc)
+        parse_modes_speeds(fc.modes.speeds)
+        build_flexible_system(fc, base)
+
+    return _read(key, run)
+
+
+OTHER_KIND_KEYS = {"supports": (_supports_si, SUPPORTS_KEYS),
+                   "flexible": (_flexible_si, FLEXIBLE_KEYS)}
+KINDS = ["single-bearing", "supports", "flexible"]
 
 
 def _keys(kinds):
@@ -331,7 +510,7 @@ def test_the_walk_sees_every_single_bearing_key():
 
 @pytest.mark.parametrize("kind, reader, key, dimension", _keys(KINDS),
                          ids=lambda v: v if isinstance(v, str) else "")
-def test_every_case_key_reads_every_spelling_alike(kind, reader, key, dimension):
+def test_every_case_key_reads_every_spelling_alike(kind, reader, key, dimension, record):
     spellings, si = SPELLINGS[dimension]
     for text in spellings:
         values = [text]
@@ -355,7 +534,7 @@ def test_every_study_value_reads_every_spelling_alike(key):
     dimension = SINGLE_BEARING_KEYS[key]
     spellings, si = SPELLINGS[dimension]
     extra = [e for k, v in NEEDS.items() if key.startswith(k) for e in v]
-    c, _ = read_case("wang-zhu-2019", extra)
+    c, _ = read_case("wang-zhu-2019", extra + [f"{key}={json.dumps(spellings[0])}"])
     data = case_mapping(c)
     section, name = key.split(".")
     for text in spellings:

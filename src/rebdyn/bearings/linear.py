@@ -159,13 +159,20 @@ def linear_bearing(coefficients: dict, name: str = "linear",
 def _coef_si(value, dim: str, key: str) -> float:
     """SI value of a coefficient: a number (SI) or a string in units of
     ``dim`` (N/m, N s/m; N, N s per rad for translation-tilt terms; N m, N m s
-    per rad for tilt-tilt terms)."""
+    per rad for tilt-tilt terms); a bare number, also as a string (``"1e6"``, a
+    ``--set`` value), is SI by the unit rule of docs/cli.md."""
+    from ..units import bare_number
+
+    if isinstance(value, str) and bare_number(value) is not None:
+        value = bare_number(value)
     if isinstance(value, str):
         units = {"stiffness": "N/m", "damping": "N*s/m", "force": "N", "force_time": "N*s",
                  "moment": "N*m", "moment_time": "N*m*s"}[dim]
         return _pint_si(value, units, key)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(f"{key} = {value!r} is invalid: it must be a number or a unit string")
+    if not math.isfinite(value):
+        raise InputError(f"{key} = {value!r} is invalid: it must be finite")
     return float(value)
 
 

@@ -315,11 +315,17 @@ def _bearing(i: int, t: SupportTable, base, speed: float):
             raise InputError(f"{k}.linear has no clearance and no centrifugal loading: "
                              "remove clearance/centrifugal")
         return linear_bearing(t.linear, name=t.name, where=f"{k}.linear")
+    if t.clearance is not None:  # by the unit rule, named as written (supports[1].clearance)
+        quantity(t.clearance, "length", f"{k}.clearance", hint_unit="um")
     try:
         section = BearingSection(designation=t.designation, file=t.file, table=t.table,
                                  definition=t.definition, clearance=t.clearance,
                                  centrifugal=t.centrifugal)
-    except (InputError, ValidationError) as exc:
+    except ValidationError as exc:
+        from ..bearings.bearing_file import pydantic_error
+
+        raise pydantic_error(exc, k) from None
+    except InputError as exc:
         raise InputError(f"{k}: {exc}".splitlines()[0]) from None
     model = build_bearing(SimpleNamespace(bearing=section), base, speed)
     if t.defects:
