@@ -182,7 +182,8 @@ def result_nc(tmp_path_factory):
         coords={"time": ("time", np.arange(n) / fs, {"units": "s"}),
                 "dof": ("dof", ["ux", "uy", "uz", "theta_x", "theta_y"])},
         attrs={"bearing": "6205", "loads": np.array([0.0, 1000.0, 0, 0, 0]),
-               "speed_start": 1797 * math.pi / 30})
+               "speed_start": 1797 * math.pi / 30, "bearing_elements": 9,
+               "cage_ratio": 0.39991})
     p = tmp_path_factory.mktemp("walk") / "run.nc"
     ds.to_netcdf(p)
     return str(p)
@@ -603,3 +604,62 @@ def test_the_docs_table_is_the_rule():
         values = [v.strip().strip("`").strip('"') for v in cells[3].split(" = ")]
         si = [units.quantity(v, dim, "x") for v in values]
         assert si == pytest.approx([si[0]] * len(si), rel=REL), (dim, values)
+
+
+# -- what the commands compute from a speed or a frequency in each spelling ------------------
+
+SPEED_30HZ = ["30 Hz", "1800 rpm", "188.4956 rad/s", "1800"]
+
+
+@pytest.mark.parametrize("text", SPEED_30HZ)
+def test_bearing_frequencies_at_30_hz(text, capsys):
+    """``bearing 6205 --frequencies --speed "30 Hz"``: shaft 1800 rpm, FTF = 30 Hz times the
+    cage ratio (1 - d/D cos a) / 2 (it was 286.5 rpm, 30 rad/s)."""
+    assert main(["bearing", "6205", "--frequencies", "--speed", text]) == 0
+    out = capsys.readouterr().out
+    assert "shaft 1800 rpm = 30 Hz" in out, out
+    ftf = next(line.split() for line in out.splitlines() if line.startswith("FTF"))
+    d, D, a = 7.9375, 39.04, math.radians(10.1801)  # the 6205's line of the output
+    assert float(ftf[2]) == pytest.approx(0.5 * (1 - d / D * math.cos(a)), rel=2e-4)
+    assert float(ftf[1]) == pytest.approx(30.0 * float(ftf[2]), rel=1e-5)
+
+
+@pytest.mark.parametrize("text", ["100 Hz", "6000 rpm", "628.3185 rad/s", "6000"])
+def test_bearing_centrifugal_force_at_100_hz(text, capsys):
+    """``bearing NU306ECJ --fy "10 kN" --speed "100 Hz"``: the element loads at 6000 rpm
+    (they were at 955 rpm); the centrifugal force grows as the speed squared."""
+    def force(speed):
+        assert main(["bearing", "NU306ECJ", "--fy", "10 kN", "--speed", speed, "--json"]) == 0
+        return json.loads(capsys.readouterr().out)
+
+    d = force(text)
+    assert d["speed"] == pytest.approx(200 * math.pi, rel=1e-6)
+    half = force("3000 rpm")["centrifugal_force"]
+    assert d["centrifugal_force"] == pytest.approx(4 * half, rel=1e-6)
+
+
+@pytest.mark.parametrize("text", ["6000 rpm", "100 Hz", "628.3185 rad/s", "100", "0.1 kHz"])
+def test_plot_fmax_6000_rpm_is_100_hz(text, result_nc, tmp_path, monkeypatch):
+    """``plot --fmax "6000 rpm"`` draws the spectrum to 100 Hz (it was 628 Hz)."""
+    import rebdyn.plotting.results as results
+
+    real, seen = results.result_figure, []
+
+    def figure(ds, kind, dof, fmax, **kw):
+        seen.append(fmax)
+        return real(ds, kind, dof, fmax, **kw)
+
+    monkeypatch.setattr(results, "result_figure", figure)
+    out = tmp_path / "s.png"
+    assert main(["plot", result_nc, "--kind", "spectrum", "--fmax", text, "--out", str(out)]) == 0
+    assert seen == [pytest.approx(100.0, rel=1e-6)] and out.stat().st_size > 0
+
+
+@pytest.mark.parametrize("text", SPEED_30HZ)
+def test_diagnose_speed_30_hz(text, result_nc, capsys):
+    """``diagnose --speed "30 Hz"``: the defect frequencies at 1800 rpm (FTF 12.00 Hz, not
+    1.91 Hz)."""
+    assert main(["diagnose", result_nc, "--speed", text]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.startswith("bearing 6205 at"))
+    assert line.startswith("bearing 6205 at 1800 rpm: FTF 12.00, BPFO 107.98, BPFI 162.02"), line
