@@ -74,6 +74,7 @@ READING = {
     "length": None, "time_step": None, "force": 1.0, "moment": 1.0, "mass": 1.0,
     "inertia": 1.0, "pressure": 1.0, "density": 1.0, "angle": DEG, "angular_velocity": RPM,
     "time": 1.0, "frequency": 1.0, "rate": 1.0, "dimensionless": 1.0, "stiffness": 1.0,
+    "damping": 1.0, "unbalance": 1.0, "acceleration": 1.0,
 }
 
 
