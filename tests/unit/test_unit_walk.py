@@ -663,3 +663,40 @@ def test_diagnose_speed_30_hz(text, result_nc, capsys):
     out = capsys.readouterr().out
     line = next(x for x in out.splitlines() if x.startswith("bearing 6205 at"))
     assert line.startswith("bearing 6205 at 1800 rpm: FTF 12.00, BPFO 107.98, BPFI 162.02"), line
+
+
+def test_a_supports_case_reads_bare_numbers_as_a_single_bearing_case_does():
+    """Issue 28's [[supports]] examples on the built system: a bare speed 3000 is 3000 rpm
+    (it was 3000 rad/s), a bare angle 90 is 90 degrees (it was 90 rad), [modes] speeds
+    [0, 10000] are rpm, and z = 150 is refused with the hint."""
+    from rebdyn.cases.supports import parse_modes_speeds, read_supports_case
+    from rebdyn.supports_cli import plan_supports
+
+    sc, base = read_supports_case("two-bearing-rotor", [
+        "speed.shaft=3000", "speed.end=9000", "unbalance.planes[0].angle=90",
+        "supports[1].cage_angle=90", "modes.speeds=[0, 10000]"])
+    system, opts = plan_supports(sc, base)
+    assert opts["speed"][:2] == pytest.approx((100 * math.pi, 300 * math.pi), rel=1e-12)
+    assert system.unbalance[0].angle == pytest.approx(math.pi / 2, rel=1e-12)
+    assert system.supports[1].cage_angle == pytest.approx(math.pi / 2, rel=1e-12)
+    assert parse_modes_speeds(sc.modes.speeds) == pytest.approx([0.0, 10000 * math.pi / 30])
+    rc = main(["case", "check", "two-bearing-rotor", "--set", "supports[0].z=150"])
+    assert rc == 2
+
+
+def test_a_flexible_case_reads_bare_numbers_by_the_rule():
+    """[run] speed = 3000 is 3000 rpm, a bare cage angle degrees, a bare segment length
+    refused (they were rad/s, rad and metres)."""
+    from rebdyn.flexible.case import read_flexible_case, run_settings
+
+    fc, _ = read_flexible_case("flexible-rotor", ["run.speed=3000", "run.speed_end='150 Hz'",
+                                                  "run.t_end=0.2"])
+    kw = run_settings(fc)
+    assert (kw["speed"], kw["speed_end"]) == pytest.approx((100 * math.pi, 300 * math.pi))
+    assert kw["t_end"] == 0.2
+    with pytest.raises(InputError, match=r"rotor.segments\[0\]\[0\] = 0.05 is invalid: a "
+                                         "length needs a unit; write '50 mm'"):
+        from rebdyn.flexible.case import build_flexible_system
+
+        build_flexible_system(*read_flexible_case("flexible-rotor",
+                                                  ["rotor.segments[0][0]=0.05"]))
