@@ -332,7 +332,8 @@ FLEXIBLE_KEYS = {
     **{f"supports[0].{k}": d for k, d in _SUPPORT_FIELDS.items()},
     "unbalance[0].amount": "unbalance", "unbalance[0].angle": "angle",
     "run.speed": "angular_velocity", "run.speed_end": "angular_velocity", "run.t_end": "time",
-    "run.dt": "time_step", "modes.speeds": "angular_velocity",
+    "run.dt": "time_step", "modes.speeds": "angular_velocity", "damping.alpha": "rate",
+    "damping.beta": "time",
 }
 #: keys in tables the schema types as free mappings (their readers name them)
 _MAPPED = {"speed.shaft", "speed.end", "speed.ramp_time"} | {

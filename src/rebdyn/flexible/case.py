@@ -86,8 +86,8 @@ class UnbalanceTable(_Strict):
 
 
 class DampingTable(_Strict):
-    alpha: float = 0.0
-    beta: float = 0.0
+    alpha: Num = 0.0  # a rate (1/s), by the unit rule
+    beta: Num = 0.0  # a time (s)
     zeta: float = 0.0
 
 
@@ -215,7 +215,8 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
            for i, u in enumerate(case.unbalance)]
     cutoff = _q(case.reduction.cutoff, "angular_velocity", "reduction.cutoff")
     return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
-                          alpha=case.damping.alpha, beta=case.damping.beta,
+                          alpha=_q(case.damping.alpha, "rate", "damping.alpha"),
+                          beta=_q(case.damping.beta, "time", "damping.beta"),
                           zeta=case.damping.zeta)
 
 
