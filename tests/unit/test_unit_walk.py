@@ -12,9 +12,14 @@ Each spelling of a quantity, a bare number by the rule and the same value in oth
   read for that flag and stops the command there (no computation), so the walk is cheap.
 - The case keys are walked from the pydantic schema (nested lists of tables too, through
   ``--set`` with an index), and again as study values.
-- Other case kinds (``[[supports]]``, flexible): :data:`OTHER_KIND_KEYS` is the hook that
-  lists the keys of those readers that follow the rule; each listed key is walked exactly
-  like a single-bearing key.
+- The other case kinds (``[[supports]]`` and its fault cases, flexible): their keys are
+  listed with a dimension (:data:`SUPPORTS_KEYS`, :data:`FLEXIBLE_KEYS`), and a walk of
+  their pydantic layouts must find exactly those, so a new key cannot escape; each is set
+  with ``--set`` in every spelling and the value its reader read (by the name it gives
+  the key) is checked.
+- What the commands compute from a speed or frequency in each spelling (``bearing
+  --frequencies``, the centrifugal force, ``plot --fmax``, ``diagnose --speed``), and
+  issue 28's [[supports]] and flexible examples on the built system.
 """
 
 from __future__ import annotations
