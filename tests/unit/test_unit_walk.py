@@ -706,3 +706,45 @@ def test_a_flexible_case_reads_bare_numbers_by_the_rule():
 
         build_flexible_system(*read_flexible_case("flexible-rotor",
                                                   ["rotor.segments[0][0]=0.05"]))
+
+
+# -- bearing files and the definition table of a case -----------------------------------------
+
+_ROLLER = {"type": "cylindrical-roller", "designation": "X", "elements": 12,
+           "element_diameter": "10 mm", "element_length": "10 mm", "pitch_diameter": "60 mm",
+           "clearance": "40 um"}
+_ACBB = {"type": "angular-contact-ball", "designation": "Y", "elements": 13,
+         "element_diameter": "7.94 mm", "pitch_diameter": "38.5 mm",
+         "inner_groove_curvature": 0.52, "outer_groove_curvature": 0.53,
+         "contact_angle": "40 deg", "thrust_direction": 1}
+
+
+def _lengths():
+    from rebdyn.bearings.bearing_file import _BALL_LENGTHS, _LENGTHS
+
+    return ([("roller", k) for k in _LENGTHS] + [("ball", k) for k in _BALL_LENGTHS]
+            + [("roller", "crowning.drop")])
+
+
+@pytest.mark.parametrize("kind, key", _lengths())
+def test_a_bearing_file_refuses_a_bare_length(kind, key):
+    """Every length of a bearing file (and of ``definition = {...}`` in a case) follows the
+    rule: a bare number is refused naming the key (it was read as metres)."""
+    from rebdyn.bearings.bearing_file import bearing_from_mapping
+
+    data = {"bearing": dict(_ROLLER if kind == "roller" else _ACBB)}
+    if key == "crowning.drop":
+        data["bearing"]["crowning"] = {"kind": "logarithmic", "drop": 5}
+    else:
+        data["bearing"][key] = 5
+    with pytest.raises(InputError, match=rf"bearing\.{key} = 5 is invalid: a length needs a "
+                                         "unit; write '5 (um|mm)'"):
+        bearing_from_mapping(data)
+
+
+@pytest.mark.parametrize("text", ["40 deg", "0.6981317 rad", "40"])
+def test_a_bearing_file_reads_a_bare_contact_angle_in_degrees(text):
+    from rebdyn.bearings.bearing_file import bearing_from_mapping
+
+    b = bearing_from_mapping({"bearing": {**_ACBB, "contact_angle": text}})
+    assert b.contact_angle == pytest.approx(math.radians(40), rel=1e-7)

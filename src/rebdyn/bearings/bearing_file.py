@@ -1,6 +1,7 @@
 """The TOML bearing file format, validated with pydantic.
 
-Layout (values are SI numbers or unit strings)::
+Layout (values are unit strings or bare numbers read by the unit rule of docs/cli.md: a
+bare length is refused with a hint, a bare angle is degrees, a bare modulus Pa)::
 
     [bearing]
     type = "cylindrical-roller"       # or "deep-groove-ball", "angular-contact-ball" (below)
@@ -63,13 +64,13 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import InputError
-from ..units import to_si
+from ..units import quantity, to_si
 from .ball_geometry import AngularContactBallBearing, DeepGrooveBallBearing
 from .geometry import Crowning, CylindricalRollerBearing, Material
 
 __all__ = ["bearing_from_mapping", "load_bearing_file", "bearing_to_toml", "pydantic_error"]
 
-Num = Any  # a number (SI) or a unit string, checked by to_si (no union names in messages)
+Num = Any  # a number or a unit string, read by the unit rule (no union names in messages)
 
 
 class _Strict(BaseModel):
@@ -183,12 +184,19 @@ _LENGTHS = (
 )
 
 
+def _length(value, key: str) -> float:
+    """A length of the file by the unit rule (a bare length refused: write '7.94 mm');
+    the clearance hints in um."""
+    return quantity(value, "length", f"bearing.{key}", hint_unit="um" if key == "clearance"
+                    else "mm")
+
+
 def _material(spec) -> Material:
     m = spec.material or MaterialSpec()
     return Material(
-        young_modulus=to_si(m.young_modulus, "pressure", "material.young_modulus"),
+        young_modulus=quantity(m.young_modulus, "pressure", "material.young_modulus"),
         poisson_ratio=m.poisson_ratio,
-        density=to_si(m.density, "density", "material.density"),
+        density=quantity(m.density, "density", "material.density"),
     )
 
 
@@ -205,7 +213,7 @@ def _ball_from_mapping(data: dict[str, Any], kind: str, where: str, clearance=No
     b = spec.bearing
     try:
         vals = {
-            k: (None if getattr(b, k) is None else to_si(getattr(b, k), "length", f"bearing.{k}"))
+            k: (None if getattr(b, k) is None else _length(getattr(b, k), k))
             for k in _BALL_LENGTHS
         }
         common = dict(
@@ -221,7 +229,7 @@ def _ball_from_mapping(data: dict[str, Any], kind: str, where: str, clearance=No
             if clearance is not None:
                 common["clearance"] = to_si(clearance, "length", "clearance")
             return DeepGrooveBallBearing(**common)
-        angle = None if b.contact_angle is None else to_si(
+        angle = None if b.contact_angle is None else quantity(
             b.contact_angle, "angle", "bearing.contact_angle"
         )
         if clearance is not None:
@@ -248,7 +256,7 @@ def bearing_from_mapping(data: dict[str, Any], where: str = "bearing file", clea
     b = spec.bearing
     try:
         vals = {
-            k: (None if getattr(b, k) is None else to_si(getattr(b, k), "length", f"bearing.{k}"))
+            k: (None if getattr(b, k) is None else _length(getattr(b, k), k))
             for k in _LENGTHS
         }
         if clearance is not None:
@@ -257,15 +265,15 @@ def bearing_from_mapping(data: dict[str, Any], where: str = "bearing file", clea
             vals["effective_length"] = vals["element_length"]
         m = spec.material or MaterialSpec()
         material = Material(
-            young_modulus=to_si(m.young_modulus, "pressure", "material.young_modulus"),
+            young_modulus=quantity(m.young_modulus, "pressure", "material.young_modulus"),
             poisson_ratio=m.poisson_ratio,
-            density=to_si(m.density, "density", "material.density"),
+            density=quantity(m.density, "density", "material.density"),
         )
         c = b.crowning or CrowningSpec()
         crowning = Crowning(
             kind=c.kind,
             coefficient=c.coefficient,
-            drop=to_si(c.drop, "length", "bearing.crowning.drop"),
+            drop=quantity(c.drop, "length", "bearing.crowning.drop", hint_unit="um"),
         )
         return CylindricalRollerBearing(
             designation=b.designation,
