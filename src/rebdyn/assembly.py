@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .bearings.stiffness import cycle_average
+from .bearings.averaging import DEFAULT_POINTS, cycle_tangent
 from .errors import ComputationError
 from .supports import GRAVITY, SupportedRotor
 
@@ -294,12 +294,12 @@ def static_equilibrium(system: SupportedRotor, rtol: float = 1e-12,
 
 
 def cycle_averaged_stiffness(system: SupportedRotor, eq: Equilibrium | None = None,
-                             points: int = 64) -> list[np.ndarray]:
+                             points: int = DEFAULT_POINTS) -> list[np.ndarray]:
     """K-bar of each support (5 x 5): the bearing's tangent stiffness averaged over
-    one element-pass cycle at that support's equilibrium load, as
-    :func:`rebdyn.bearings.stiffness.cycle_average` does for one bearing
-    (``points`` cage angles from the support's initial cage angle, each at the
-    equilibrium under the reaction ``Wb_s`` the support carries in the system).
+    one element-pass cycle at that support's equilibrium load
+    (:func:`rebdyn.bearings.averaging.cycle_tangent`, from the support's initial cage
+    angle, each angle at the equilibrium under the reaction ``Wb_s`` the support carries
+    in the system; ``points`` per cycle).
     A linear support's is its constant ``K``.
     """
     eq = static_equilibrium(system) if eq is None else eq
@@ -311,7 +311,6 @@ def cycle_averaged_stiffness(system: SupportedRotor, eq: Equilibrium | None = No
         W = np.where(np.array(s.bearing.supported), W, 0.0)
         # a defective bearing damps as its healthy self (docs/defects.md)
         model = getattr(s.bearing, "healthy", None) or s.bearing
-        cyc = cycle_average(model, W, float(s.cage_angle), points)
-        out.append(cyc.mean_alternating)
+        out.append(cycle_tangent(model, W, float(s.cage_angle), points).stiffness)
     return out
 

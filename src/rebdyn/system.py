@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import equations as eq
+from .bearings.averaging import cycle_tangent
 from .bearings.defects import check_defect_system, describe_defects
 from .bearings.model import BearingModel
 from .bearings.quasi_static import deflection_scale, static_equilibrium
@@ -233,9 +234,10 @@ def build_system(
     fmodel = force_model(force, **force_options)
     check_defect_system(bearing, fmodel, _speed(speed))
     # a defective bearing: the damping's mean stiffness is the healthy bearing's
-    cycle = cycle_average(getattr(bearing, "healthy", None) or bearing, W, float(phi0),
-                          cycle_points)
-    kbar = np.diag(cycle.mean_alternating).copy()
+    healthy = getattr(bearing, "healthy", None) or bearing
+    cycle = cycle_average(healthy, W, float(phi0), cycle_points)
+    # Kbar: the one linearisation of every command (rebdyn.bearings.averaging)
+    kbar = np.diag(cycle_tangent(healthy, W, float(phi0), int(cycle_points)).stiffness).copy()
     mdiag = np.array(rotor.mass_diagonal())
     damping = alpha * mdiag + beta * _rayleigh_diagonal(rayleigh_stiffness, kbar, cycle)
     u_static = static_equilibrium(bearing, W, float(phi0))

@@ -4,10 +4,16 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
-from rebdyn.analysis.modes import campbell, linearise, modes_at, unbalance_response
+from rebdyn.analysis.modes import (
+    campbell,
+    linearise,
+    modes_at,
+    unbalance_response,
+    whirl_direction,
+)
 from rebdyn.bearings import build_model
 from rebdyn.bearings.linear import LinearBearing
 from rebdyn.rotor import Rotor
@@ -29,6 +35,7 @@ def conical(ktheta, speed, sign):
 
 
 @given(st.floats(1e6, 1e8), st.floats(0.05, 0.3), st.floats(0.0, 3000.0))
+@example(1e6, 0.25, 0.0)
 def test_symmetric_rotor_translational_and_conical_with_gyroscopic_split(k, a, speed):
     lin = linearise(two_springs(k, a))
     ms = modes_at(lin, speed)
@@ -36,13 +43,20 @@ def test_symmetric_rotor_translational_and_conical_with_gyroscopic_split(k, a, s
     kt = 2 * k * a * a
     trans = sorted(m.frequency for m in ms if m.kind == "translational")
     np.testing.assert_allclose(trans, [math.sqrt(2 * k / M) / (2 * math.pi)] * 2, rtol=1e-9)
+    assert all(m.damping_ratio == 0.0 for m in ms)  # rounding printed as 0, not -0.0000
+    if speed == 0.0:  # at rest a mode has no whirl direction
+        assert {m.whirl for m in ms} == {"none"}
+        assert all(whirl_direction(m) is None for m in ms)
+        cone = sorted(m.frequency for m in ms if m.kind == "conical")
+        np.testing.assert_allclose(cone, [conical(kt, 0.0, 1) / (2 * math.pi)] * 2, rtol=1e-9)
+        return
     fw = [m.frequency for m in ms if m.kind == "conical" and m.whirl == "forward"]
     bw = [m.frequency for m in ms if m.kind == "conical" and m.whirl == "backward"]
     assert len(fw) == 1 and len(bw) == 1
     assert fw[0] == pytest.approx(conical(kt, speed, +1) / (2 * math.pi), rel=1e-9)
     assert bw[0] == pytest.approx(conical(kt, speed, -1) / (2 * math.pi), rel=1e-9)
     assert {m.whirl for m in ms if m.kind == "translational"} == {"forward", "backward"}
-    assert all(abs(m.damping_ratio) < 1e-12 for m in ms)
+    assert all(whirl_direction(m) == m.whirl for m in ms)
 
 
 def test_asymmetric_supports_couple_translation_and_tilt():
@@ -156,3 +170,46 @@ def test_undamped_frequencies_at_rest_solve_the_generalised_eigenproblem(sup):
     f = np.sqrt(np.clip(w2, 0, None)) / (2 * math.pi)
     got = [m.frequency for m in modes_at(linearise(s), 0.0)]
     np.testing.assert_allclose(got, f, rtol=1e-7)
+
+
+def test_campbell_tracks_follow_each_mode_through_a_crossing():
+    """Supports 0.3 m either side: the conical modes start above the translational ones
+    (3000 vs 1414 rad/s) and the backward conical falls through them near 19 800 rad/s.
+    Sorted frequencies swap names there; the tracks (MAC between neighbouring speeds)
+    keep each mode on its own line, with one kind and one whirl, on the closed forms."""
+    k, a = 1e7, 0.3
+    w = np.linspace(0.0, 40000.0, 41)
+    c = campbell(two_springs(k, a), w)
+    kt = 2 * k * a * a
+    # the sorted columns are not the branches: some column changes kind with speed
+    assert any(len(set(c.kind[1:, j])) > 1 for j in range(c.frequencies.shape[1]))
+    assert c.tracks.shape == (len(w), 4) and np.all(c.tracks >= 0)
+    F = c.tracked()
+    kinds = c.tracked(c.kind)
+    whirls = c.tracked(c.whirl)
+    seen = set()
+    for t in range(4):
+        assert len(set(kinds[:, t])) == 1
+        assert set(whirls[0, t:t + 1]) == {"none"}  # at rest: no whirl direction
+        assert len(set(whirls[1:, t])) == 1
+        key = (kinds[0, t], whirls[1, t])
+        seen.add(key)
+        if key[0] == "conical":
+            want = [conical(kt, x, 1 if key[1] == "forward" else -1) for x in w]
+        else:
+            want = [math.sqrt(2 * k / M)] * len(w)
+        np.testing.assert_allclose(F[:, t], np.array(want) / (2 * math.pi), rtol=1e-9)
+    assert seen == {("conical", "forward"), ("conical", "backward"),
+                    ("translational", "forward"), ("translational", "backward")}
+
+
+def test_whirl_at_low_speed_is_the_gyroscopic_split():
+    """Just off rest the split is tiny (1e-3 rad/s) but the labels are the split's sign:
+    the higher conical mode forward, the lower backward; at rest both are 'none'."""
+    lin = linearise(two_springs(1e7, 0.15))
+    at_rest = modes_at(lin, 0.0)
+    assert all(m.whirl == "none" for m in at_rest)
+    cone = sorted((m for m in modes_at(lin, 1e-3) if m.kind == "conical"),
+                  key=lambda m: m.frequency)
+    assert [m.whirl for m in cone] == ["backward", "forward"]
+    assert [round(m.whirl_ratio, 6) for m in cone] == [-1.0, 1.0]

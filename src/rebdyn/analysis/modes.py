@@ -17,19 +17,28 @@ left out.
 - **Whirl**: the sense of rotation of the x-y orbits, from the kinetic-energy
   weighted ``h = sum m_k Im(X_k conj(Y_k))`` over the rotor translation
   ``(ux, uy)``, the tilt seen as the orbit ``(theta_y, -theta_x)`` (weight Ib)
-  and each housing: ``h > 0`` turns from +x to +y like the shaft, forward;
-  ``planar`` when ``|h|`` is below 1e-6 of its value for circular orbits
-  (straight-line orbits: an anisotropic rotor at rest), ``none`` without
-  x-y motion.
+  and each housing, over its value for circular orbits (``whirl_ratio``, in
+  [-1, 1]): ``> 0`` turns from +x to +y like the shaft, ``forward``; ``< 0``
+  ``backward``. ``planar`` when ``|whirl_ratio|`` is within the eigen-solver's
+  rounding of the shape (:func:`whirl_tolerance`: straight-line orbits);
+  ``none`` when the mode has no whirl direction: at rest (a shaft that does not
+  turn gives no sense to forward; the small ellipticity of a mode at rest comes
+  from x-y coupling and non-proportional damping, not from whirl) and for a mode
+  without x-y motion. :func:`whirl_direction` gives ``'forward'``,
+  ``'backward'`` or None.
   Where two modes share a frequency (an isotropic rotor at rest) their basis
   is rotated to the circular pair that diagonalises ``h``.
 - **Kind**: the largest share of the kinetic energy ``m_k |q_k|^2``:
-  ``translational`` (ux, uy), ``axial`` (uz), ``conical`` (tilts), ``housing``.
+  ``translational`` (ux, uy), ``axial`` (uz), ``conical`` (tilts), ``housing``;
+  ``Mode.shares`` holds every share (summing to 1). In a :class:`Campbell` the modes are
+  followed along speed by their shapes (:func:`track_modes`, a MAC between neighbouring
+  speeds) and each branch keeps one kind, the one most of its points have
+  (:func:`track_kinds`); the share behind it is printed beside it.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -38,7 +47,8 @@ from ..errors import InputError
 from ..supports import SupportedRotor
 
 __all__ = ["LinearSystem", "Mode", "linearise", "modes_at", "campbell", "campbell_from",
-           "Campbell", "unbalance_response"]
+           "Campbell", "unbalance_response", "whirl_direction", "whirl_tolerance",
+           "track_modes", "track_kinds", "mac"]
 
 
 @dataclass(frozen=True)
@@ -60,8 +70,9 @@ class LinearSystem:
 @dataclass(frozen=True)
 class Mode:
     """One mode at one speed (SI): ``frequency`` Hz, ``damping_ratio``,
-    ``whirl`` (forward/backward), ``kind``, ``eigenvalue`` (rad/s) and the
-    complex ``shape`` over the system DOFs."""
+    ``whirl`` (forward, backward, planar or none), ``kind``, ``eigenvalue`` (rad/s) and
+    the complex ``shape`` over the system DOFs; ``whirl_ratio`` (see the module's
+    "Whirl") and ``shares``, the energy share of each kind (the largest gives ``kind``)."""
 
     speed: float
     frequency: float
@@ -70,11 +81,25 @@ class Mode:
     kind: str
     eigenvalue: complex
     shape: np.ndarray
+    whirl_ratio: float = float("nan")
+    shares: dict = field(default_factory=dict)
+
+    @property
+    def share(self) -> float:
+        """The energy share behind ``kind``."""
+        return float(self.shares.get(self.kind, float("nan")))
 
     def to_dict(self) -> dict:
         return {"speed": float(self.speed), "frequency": float(self.frequency),
                 "damping_ratio": float(self.damping_ratio), "whirl": self.whirl,
-                "kind": self.kind}
+                "kind": self.kind, "whirl_ratio": float(self.whirl_ratio),
+                "shares": {k: float(v) for k, v in self.shares.items()}}
+
+
+def whirl_direction(mode: Mode) -> str | None:
+    """``'forward'`` or ``'backward'`` when the mode has a whirl direction; None at rest,
+    for a planar mode (within rounding) and for a mode without x-y motion."""
+    return mode.whirl if mode.whirl in ("forward", "backward") else None
 
 
 def linearise(system: SupportedRotor, cycle_points: int = 64) -> LinearSystem:
@@ -146,32 +171,66 @@ def modes_at(lin: LinearSystem, speed: float, *, degenerate: float = 1e-7) -> li
             w, U = np.linalg.eigh(Q.conj().T @ H @ Q)
             shapes[:, i:j] = Q @ U
         i = j
+    tols = whirl_tolerance(lam)
     out = []
     for k in range(len(lam)):
         v = shapes[:, k]
         h = float(np.real(v.conj() @ H @ v))
         e = np.real(np.diag(M)) * np.abs(v) ** 2
-        shares = {g: float(e[ix].sum()) for g, ix in groups.items() if ix}
-        kind = max(shares, key=shares.get)
         scale = float(np.sum(e)) or 1.0
-        whirl = _whirl(h, v, M, pairs, scale)
+        shares = {g: float(e[ix].sum()) / scale for g, ix in groups.items() if ix}
+        kind = max(shares, key=shares.get)
+        whirl, ratio = _whirl(h, v, M, pairs, scale, tols[k], speed)
         lk = complex(lam[k])
-        out.append(Mode(float(speed), lk.imag / (2 * np.pi), -lk.real / abs(lk) + 0.0, whirl, kind,
-                        lk, v / np.sqrt(scale)))
+        out.append(Mode(float(speed), lk.imag / (2 * np.pi), _zeta(lk), whirl, kind,
+                        lk, v / np.sqrt(scale), ratio, shares))
     return out
 
 
-def _whirl(h: float, v, M, pairs, energy: float) -> str:
-    """forward / backward from the sign of ``h`` over its circular value
-    ``sum m (|X|^2 + |Y|^2) / 2`` (1: a circle); ``planar`` for straight-line
-    orbits (|ratio| < 1e-6), ``none`` for a mode without x-y motion (axial)."""
+def _zeta(lam: complex) -> float:
+    """``-Re lambda / |lambda|``, with rounding below 1e-12 shown as 0 (no ``-0.0000``)."""
+    z = -lam.real / abs(lam)
+    return 0.0 if abs(z) < 1e-12 else float(z)
+
+
+#: the eigen-solver's backward error is a few units of rounding times |A|; the shape of a
+#: mode ``gap`` from its nearest neighbour moves by about that over ``gap``; this factor
+#: covers the "few" and the ellipticity's factor 2 (docs/supports.md, "Linear analysis")
+WHIRL_ROUNDING = 1e3
+
+
+def whirl_tolerance(lam) -> np.ndarray:
+    """The whirl ratio each mode's rounding can give: ``WHIRL_ROUNDING eps max|lambda| /
+    gap_k`` with ``gap_k`` the distance from ``lambda_k`` to the nearest other eigenvalue
+    (its conjugate included), capped at 1e-2. A ``|whirl_ratio|`` below it is ``planar``."""
+    lam = np.asarray(lam, dtype=complex)
+    if lam.size == 0:
+        return np.zeros(0)
+    every = np.concatenate([lam, lam.conj()])
+    top = float(np.max(np.abs(every)))
+    out = np.empty(lam.size)
+    for k, x in enumerate(lam):
+        d = np.abs(every - x)
+        d[k] = np.inf
+        gap = float(np.min(d)) if d.size else top
+        out[k] = min(1e-2, WHIRL_ROUNDING * np.finfo(float).eps * top / max(gap, 1e-300))
+    return out
+
+
+def _whirl(h: float, v, M, pairs, energy: float, tol: float = 1e-9,
+           speed: float = 1.0) -> tuple[str, float]:
+    """``(whirl, ratio)``: ``ratio`` is ``h`` over its circular value ``sum m (|X|^2 +
+    |Y|^2) / 2`` (1: a forward circle); ``none`` for a mode without x-y motion or at rest
+    (``speed == 0``), ``planar`` for ``|ratio| <= tol``, else forward / backward."""
     circle = 0.5 * sum(M[ix, ix] * (abs(v[ix]) ** 2 + abs(v[iy]) ** 2) for ix, iy, _ in pairs)
     if circle <= 1e-12 * energy:
-        return "none"
-    ratio = h / circle
-    if abs(ratio) < 1e-6:
-        return "planar"
-    return "forward" if ratio > 0 else "backward"
+        return "none", float("nan")
+    ratio = float(h / circle)
+    if speed == 0.0:
+        return "none", ratio
+    if abs(ratio) <= tol:
+        return "planar", ratio
+    return ("forward" if ratio > 0 else "backward"), ratio
 
 
 def _speeds(speeds) -> np.ndarray:
@@ -196,7 +255,11 @@ class Campbell:
         Excitation line name -> order (frequency over shaft frequency): ``1x``,
         and ``fb(S)``, ``2fb(S)`` of each rolling support S.
     critical_speeds : list of dict
-        ``{"line", "order", "mode", "speed", "frequency", "whirl", "kind"}``.
+        ``{"line", "order", "mode", "speed", "frequency", "whirl", "kind", "share"}``.
+    modes : list of list of Mode
+    tracks : ndarray of int (n, t)
+        ``tracks[i, j]``: the column (in ``frequencies``) of the j-th mode followed along
+        speed by its shape (:func:`track_modes`), -1 where it is lost.
     """
 
     speeds: np.ndarray
@@ -207,6 +270,72 @@ class Campbell:
     lines: dict
     critical_speeds: list
     modes: list
+    tracks: np.ndarray | None = None
+
+    def tracked(self, values: np.ndarray | None = None) -> np.ndarray:
+        """``values`` (default ``frequencies``, any (n, m) array) along the tracks (n, t),
+        NaN (or None) where a track is lost."""
+        values = self.frequencies if values is None else values
+        T = self.tracks
+        out = np.full(T.shape, np.nan if values.dtype.kind == "f" else None,
+                      dtype=values.dtype)
+        for i in range(T.shape[0]):
+            ok = T[i] >= 0
+            out[i, ok] = values[i, T[i, ok]]
+        return out
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The modal assurance criterion ``|a_i^H b_j|^2 / (|a_i|^2 |b_j|^2)`` between the
+    columns of ``a`` and ``b`` (complex shapes), in [0, 1]."""
+    a = np.asarray(a, dtype=complex)
+    b = np.asarray(b, dtype=complex)
+    num = np.abs(a.conj().T @ b) ** 2
+    den = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+    return num / np.where(den > 0, den, 1.0)
+
+
+def track_modes(all_modes: list) -> np.ndarray:
+    """Follow each mode along speed by its shape: the modes of neighbouring speeds are
+    paired to maximise the summed MAC (:func:`mac`; ``scipy.optimize.
+    linear_sum_assignment``), a pair with the frequency ratio as a tie-breaker between
+    shapes of equal MAC (a degenerate pair). Returns ``tracks`` (n, t) as in
+    :class:`Campbell`: a mode without a partner starts a new track."""
+    from scipy.optimize import linear_sum_assignment
+
+    if not all_modes:
+        return np.zeros((0, 0), dtype=int)
+    current = list(range(len(all_modes[0])))  # track of each column at the last speed
+    rows = [dict(enumerate(current))]
+    count = len(current)
+    for i in range(1, len(all_modes)):
+        prev, here = all_modes[i - 1], all_modes[i]
+        assign = {}
+        if prev and here:
+            A = np.array([m.shape for m in prev]).T
+            B = np.array([m.shape for m in here]).T
+            M = mac(A, B)
+            fa = np.array([m.frequency for m in prev])[:, None]
+            fb = np.array([m.frequency for m in here])[None, :]
+            close = np.abs(np.log(np.maximum(fb, 1e-300) / np.maximum(fa, 1e-300)))
+            cost = -(M - 1e-3 * np.minimum(close, 1.0))
+            r, c = linear_sum_assignment(cost)
+            for a, b in zip(r, c, strict=True):
+                if M[a, b] >= 0.5 or abs(fb[0, b] / fa[a, 0] - 1) < 0.05:
+                    assign[int(b)] = current[a]
+        new = []
+        for k in range(len(here)):
+            if k not in assign:
+                assign[k] = count
+                count += 1
+            new.append(assign[k])
+        current = new
+        rows.append(dict(enumerate(current)))
+    tracks = np.full((len(all_modes), count), -1, dtype=int)
+    for i, row in enumerate(rows):
+        for col, t in row.items():
+            tracks[i, t] = col
+    return tracks
 
 
 def excitation_lines(system: SupportedRotor) -> dict:
@@ -247,6 +376,13 @@ def campbell_from(modes_fn, speeds, lines: dict, refine: int = 50) -> Campbell:
     for i, ms in enumerate(all_modes):
         for k, md in enumerate(ms):
             F[i, k], Z[i, k], Wh[i, k], Kd[i, k] = md.frequency, md.damping_ratio, md.whirl, md.kind
+    tracks = track_modes(all_modes)
+    kinds = track_kinds(all_modes, tracks)
+    of_column = [{int(T): t for t, T in enumerate(row) if T >= 0} for row in tracks]
+    for i, ms in enumerate(all_modes):
+        for k, md in enumerate(ms):
+            all_modes[i][k] = replace(md, kind=kinds[of_column[i][k]])
+            Kd[i, k] = all_modes[i][k].kind
     crit = []
     for name, order in lines.items():
         for k in range(m):
@@ -258,11 +394,23 @@ def campbell_from(modes_fn, speeds, lines: dict, refine: int = 50) -> Campbell:
                     continue  # counted as the end of the previous interval
                 md = _bisect(modes_fn, k, order, s[i], s[i + 1], g[i], refine)
                 if md is not None:
+                    md = replace(md, kind=kinds[of_column[i][k]])
                     crit.append({"line": name, "order": order, "mode": k,
                                  "speed": md.speed, "frequency": md.frequency,
-                                 "whirl": md.whirl, "kind": md.kind})
+                                 "whirl": md.whirl, "kind": md.kind, "share": md.share})
     crit.sort(key=lambda c: c["speed"])
-    return Campbell(s, F, Z, Wh, Kd, lines, crit, all_modes)
+    return Campbell(s, F, Z, Wh, Kd, lines, crit, all_modes, tracks)
+
+
+def track_kinds(all_modes: list, tracks: np.ndarray) -> list:
+    """The kind of each track (:func:`track_modes`): the kind most of its modes have (the
+    earliest speed's on a tie), so that a branch keeps one name while its energy shares
+    (``Mode.shares``, printed beside the kind) drift with speed."""
+    out = []
+    for t in range(tracks.shape[1]):
+        seen = [all_modes[i][c].kind for i, c in enumerate(tracks[:, t]) if c >= 0]
+        out.append(max(dict.fromkeys(seen), key=seen.count) if seen else "")
+    return out
 
 
 def _bisect(modes_fn, k, order, a, b, ga, refine):

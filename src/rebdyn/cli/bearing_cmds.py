@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import typer
@@ -117,12 +118,14 @@ def bearing_cmd(
     load_dir = math.atan2(W[1], W[0]) if (W[0] or W[1]) else math.pi / 2
     phi = _cage_angle(cage_angle, math.degrees(load_dir))
     res = static_analysis(model, W, phi)
+    cycle = _cycle_tangent(model, W, phi)
     if plot:
         _plot(model, W, phi, plot)
+    written = None
     if ross:
         from ..flexible.to_ross import write_ross_bearing
 
-        write_ross_bearing(model, W, ross, cage_angle=phi)
+        written = write_ross_bearing(model, W, ross, cage_angle=phi)
     if json_out:
         out = res.to_dict()
         out.update(
@@ -130,12 +133,41 @@ def bearing_cmd(
             clearance=b.clearance,
             speed=omega,
             centrifugal_force=model.centrifugal_force,
+            cycle_averaged_stiffness=None if cycle is None else cycle.stiffness.tolist(),
+            cycle_points=None if cycle is None else cycle.points,
         )
+        if written is not None:
+            out["ross"] = {"path": str(ross), **written}
         print_json(out)
         return
     if quiet:
         return
-    _print_table(b, model, res, omega)
+    _print_table(b, model, res, omega, cycle)
+    if written is not None:
+        top = max(abs(v) for v in written.values())
+        print("ROSS BearingElement, node 0 (the cycle-averaged tangent, as modes and flexible "
+              "use):")
+        print("  " + "  ".join(f"{n} = {0.0 if abs(v) <= ZERO_TOL * top else v / 1e6:.4g} N/um"
+                               for n, v in written.items()))
+        print(f"written: {ross}")
+    if plot:
+        print(f"figure: {plot}")
+
+
+def _cycle_tangent(model, W, phi):
+    """The tangent averaged over one element-pass cycle under ``W`` from ``phi``
+    (:func:`rebdyn.bearings.averaging.cycle_tangent`), None without a load."""
+    from ..bearings.averaging import cycle_tangent
+
+    from ..errors import ComputationError
+
+    if not np.any(W):
+        return None
+    try:
+        return cycle_tangent(model, W, phi)
+    except ComputationError as e:
+        print(f"note: no cycle-averaged tangent under this load ({e})", file=sys.stderr)
+        return None
 
 
 def _refuse_table_spec(spec: str) -> None:
@@ -215,7 +247,7 @@ def _print_columns(names, columns) -> None:
             f"  {cells[d]:>{w}}" for (_, cells), w in zip(columns, widths, strict=True))).rstrip())
 
 
-def _print_table(b, model, res, omega):
+def _print_table(b, model, res, omega, cycle=None):
     names = ("x", "y", "z", "theta_x", "theta_y")
     print(f"{b.designation} ({b.type}), Z = {b.elements}, clearance {b.clearance * 1e6:g} um")
     if omega:
@@ -228,7 +260,13 @@ def _print_table(b, model, res, omega):
         ("u0", _column(res.no_load_deflection, _DISP_UNITS)),
         ("mean k", _column(res.mean_stiffness, _K_UNITS)),
         ("alt. k", _column(np.diag(res.alternating_stiffness), _K_UNITS)),
+        *([("cycle k", _column(np.diag(cycle.stiffness), _K_UNITS))] if cycle is not None
+          else []),
     ])
+    print("alt. k: the tangent dW/du at this cage angle (Eq. 10)"
+          + ("; cycle k: its average over one element-pass cycle "
+             f"({cycle.points} points), the linearisation of modes, flexible and --ross"
+             if cycle is not None else ""))
     _print_load_line(res)
     print(f"loaded elements {res.loaded_elements} of {b.elements}; "
           f"Stribeck number {res.stribeck_number:.3f}")

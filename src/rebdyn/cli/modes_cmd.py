@@ -10,8 +10,9 @@ from .common import print_json
 
 
 def modes_data(case: str, speeds: str | None = None, sets: list[str] | None = None,
-               dofs: str | None = None):
-    """``(SupportedRotor, Campbell, equilibrium)`` of a built-in case or TOML file."""
+               dofs: str | None = None, cycle_points: int | None = None):
+    """``(SupportedRotor, Campbell, equilibrium, cycle points)`` of a built-in case or TOML
+    file; ``cycle_points`` overrides the case's ``[model] cycle_points``."""
     from ..analysis.modes import campbell, linearise
     from ..cases.loader import read_case
     from ..cases.supports import (
@@ -33,13 +34,15 @@ def modes_data(case: str, speeds: str | None = None, sets: list[str] | None = No
         spec = "0:20000:41" if speeds is None else speeds
         points = c.model.cycle_points
     w = parse_modes_speeds(spec, "--speeds" if speeds is not None else "modes.speeds")
+    points = points if cycle_points is None else cycle_points
     lin = linearise(system, points)
-    return system, campbell(lin, w), lin.equilibrium
+    return system, campbell(lin, w), lin.equilibrium, points
 
 
-def to_json(system, c, eq) -> dict:
+def to_json(system, c, eq, points: int | None = None) -> dict:
     """The ``--json`` object of ``docs/supports.md`` (SI)."""
     return {
+        "linearisation": {"kind": "cycle-averaged tangent", "cycle_points": points},
         "static": {"supports": [
             {"name": s.name, "z": s.z, "reaction": eq.reactions[i].tolist(),
              "displacement": eq.displacements[i].tolist()}
@@ -60,6 +63,9 @@ def modes_cmd(
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
     shapes: str = typer.Option(None, help="Flexible cases: write the mode shapes along the "
                                "shaft at the first speed (FILE.png, .svg, .pdf)."),
+    cycle_points: int = typer.Option(None, "--cycle-points", help="Cage angles per "
+                                     "element-pass cycle of the bearings' averaged tangent "
+                                     "(default: the case's [model] cycle_points, 64)."),
 ) -> None:
     """Natural frequencies, whirl, mode kinds and critical speeds about the static equilibrium.
 
@@ -81,12 +87,14 @@ def modes_cmd(
                              "lateral (x, y, theta_x, theta_y at every node)")
         from ..flexible.modes_cli import flexible_modes
 
-        flexible_modes(case, speeds, sets, plot, shapes, json_out)
+        flexible_modes(case, speeds, sets, plot, shapes, json_out, cycle_points=cycle_points)
         return
     if shapes:
         raise InputError(f"--shapes {shapes!r} is invalid here: mode shapes along the shaft are "
                          "for flexible cases (docs/flexible.md)")
-    system, c, eq = modes_data(case, speeds, sets, dofs)
+    if cycle_points is not None and cycle_points < 8:
+        raise InputError(f"--cycle-points {cycle_points} is invalid: give an integer >= 8")
+    system, c, eq, points = modes_data(case, speeds, sets, dofs, cycle_points)
     if plot:
         import matplotlib
 
@@ -96,12 +104,16 @@ def modes_cmd(
         from ..plotting.bearing import save_figure
         from ..plotting.modes import plot_campbell
 
-        ax = plot_campbell(c)
+        ax = plot_campbell(c, title=_title(case))
         save_figure(ax.figure, plot)
         plt.close(ax.figure)
     if json_out:
-        print_json(to_json(system, c, eq))
+        print_json(to_json(system, c, eq, points))
         return
+    from ..bearings.averaging import LINEARISATION
+    from ..flexible.modes_cli import critical_line, mode_line
+
+    print(LINEARISATION.format(points=points))
     print(f"static equilibrium ({system.dofs} DOFs, {len(system.supports)} supports):")
     for i, s in enumerate(system.supports):
         W = eq.reactions[i]
@@ -109,7 +121,7 @@ def modes_cmd(
               f"  Mx = {W[3]:8.3f} N m  My = {W[4]:8.3f} N m")
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
     for m in c.modes[0]:
-        print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+        print(mode_line(m.to_dict()))
     missing = len(system.dof_names()) - len(c.modes[0])
     if missing > 0:
         print(f"  ({missing} of {len(system.dof_names())} DOFs give no mode: no stiffness there "
@@ -117,12 +129,18 @@ def modes_cmd(
     if c.critical_speeds:
         print("critical speeds:")
         for x in c.critical_speeds:
-            print(f"  {x['speed'] * 30 / math.pi:10.0f} rpm  {x['line']:>10s}  "
-                  f"{x['frequency']:9.2f} Hz  {x['whirl']} {x['kind']}")
+            print(critical_line(x))
     else:
         print("no critical speed in the speed range")
     if plot:
-        print(f"wrote {plot}")
+        print(f"figure: {plot}")
+
+
+def _title(case: str) -> str:
+    """The Campbell figure's title: the case's name (a file's stem)."""
+    from pathlib import Path
+
+    return f"Campbell diagram: {Path(case).stem if case.lower().endswith('.toml') else case}"
 
 
 def register(app: typer.Typer) -> None:

@@ -5,8 +5,8 @@ The reduced model (Eqs. F1-F4) is linearised about its static equilibrium::
     M p'' + (C + w G) p' + (K_lin + sum_s L_s^T Kbar_s L_s) p = 0              (Eq. F5)
 
 with ``Kbar_s`` each rolling support's tangent stiffness averaged over its element-pass
-cycle at the reaction it carries in the equilibrium (:func:`rebdyn.bearings.stiffness.
-cycle_average`, as the rigid rotor's ``rebdyn modes`` does, ``docs/supports.md``), the
+cycle at the reaction it carries in the equilibrium (:func:`rebdyn.bearings.averaging.
+cycle_tangent`, as the rigid rotor's ``rebdyn modes`` does, ``docs/supports.md``), the
 ``[x, y, theta_x, theta_y]`` block kept. Eigenvalues ``lambda`` with ``Im lambda > 0`` of the
 first-order form are the modes: frequency ``Im lambda / 2 pi`` (damped, Hz), damping ratio
 ``-Re lambda / |lambda|``. Shapes are given over the physical DOFs ``q = T p`` (4 per node,
@@ -14,11 +14,14 @@ then ``x, y`` of each housing).
 
 - **Whirl**: the sign of ``h = sum_k m_k Im(X_k conj(Y_k))`` over every node's ``(x, y)``
   (weight: the diagonal of the consistent mass), its tilt seen as the orbit ``(theta_y,
-  -theta_x)`` and each housing, as for rigid rotors: ``forward`` turns with the shaft.
+  -theta_x)`` and each housing, as for rigid rotors (:mod:`rebdyn.analysis.modes`):
+  ``forward`` turns with the shaft, ``planar`` within rounding, ``none`` at rest.
 - **Kind**: ``bending`` when the shaft's strain energy ``v^H K_shaft v`` is more than half
   the potential energy ``v^H K v`` (shaft, supports' tangents, housing springs); otherwise
   the largest kinetic share after splitting the shape M-orthogonally into its rigid part
   about the centre of mass (``translational``, ``conical``) and the housings (``housing``).
+  ``Mode.shares`` holds the bending share (of the potential energy) and those kinetic
+  shares.
 """
 
 from __future__ import annotations
@@ -27,7 +30,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.modes import Campbell, Mode, _whirl, _whirl_form, campbell_from
+from ..analysis.modes import (
+    Campbell,
+    Mode,
+    _whirl,
+    _whirl_form,
+    _zeta,
+    campbell_from,
+    whirl_tolerance,
+)
+from ..bearings.averaging import DEFAULT_POINTS
 from ..errors import InputError
 from .system import FlexibleSystem
 
@@ -47,6 +59,8 @@ class FlexLinear:
         Cycle-averaged 5 x 5 tangent of each support (None for linear ones).
     reactions, displacements : ndarray (supports, 5)
         Bearing reaction on the shaft and bearing displacement at the equilibrium.
+    cycle_points : int
+        Cage angles per element-pass cycle of the averages.
     """
 
     system: FlexibleSystem
@@ -54,11 +68,13 @@ class FlexLinear:
     kbar: list
     reactions: np.ndarray
     displacements: np.ndarray
+    cycle_points: int = DEFAULT_POINTS
 
 
-def linearise(system: FlexibleSystem, cycle_points: int = 64) -> FlexLinear:
-    """The static equilibrium and each rolling support's cycle-averaged tangent."""
-    from ..bearings.stiffness import cycle_average
+def linearise(system: FlexibleSystem, cycle_points: int = DEFAULT_POINTS) -> FlexLinear:
+    """The static equilibrium and each rolling support's cycle-averaged tangent
+    (``cycle_points`` per cycle)."""
+    from ..bearings.averaging import cycle_tangent
 
     if not isinstance(system, FlexibleSystem):
         raise InputError(f"system of type {type(system).__name__} is invalid: give a "
@@ -79,8 +95,8 @@ def linearise(system: FlexibleSystem, cycle_points: int = 64) -> FlexLinear:
         Wl = np.where(np.array(s.bearing.supported), W, 0.0)
         Wl[2] = 0.0
         model = getattr(s.bearing, "healthy", None) or s.bearing
-        kbar.append(cycle_average(model, Wl, float(s.cage_angle), cycle_points).mean_alternating)
-    return FlexLinear(system, p, kbar, np.array(reac), np.array(disp))
+        kbar.append(cycle_tangent(model, Wl, float(s.cage_angle), cycle_points).stiffness)
+    return FlexLinear(system, p, kbar, np.array(reac), np.array(disp), int(cycle_points))
 
 
 def _physical(system: FlexibleSystem) -> np.ndarray:
@@ -106,24 +122,28 @@ def _pairs(n_nodes: int, n_house: int):
     return pairs
 
 
-def _kind(system: FlexibleSystem, Mf: np.ndarray, Kf: np.ndarray, v: np.ndarray) -> str:
-    """The kind of a physical shape (see the module's "Kind")."""
+def _kind(system: FlexibleSystem, Mf: np.ndarray, Kf: np.ndarray, v: np.ndarray):
+    """``(kind, shares)`` of a physical shape (see the module's "Kind"): ``shares`` holds
+    ``bending``, the shaft's share of the potential energy, and the kinetic shares of the
+    rigid split (``translational``, ``conical``) and the housings, over the kinetic energy
+    ``v^H M v``."""
     rotor = system.rotor
     n = rotor.n
     vr = v[:n]
     total = float(np.real(v.conj() @ (0.5 * (Kf + Kf.T)) @ v))
-    if float(np.real(vr.conj() @ rotor.K @ vr)) > 0.5 * total:
-        return "bending"
+    bending = float(np.real(vr.conj() @ rotor.K @ vr)) / total if total > 0 else 0.0
     R = rotor.rigid_modes(rotor.centre_of_mass)
     Mr = Mf[:n, :n]
     a = np.linalg.solve(R.T @ Mr @ R, R.T @ Mr @ vr)
     mrr = np.real(np.diag(R.T @ Mr @ R))
-    out = {"translational": float(mrr[0] * abs(a[0]) ** 2 + mrr[1] * abs(a[1]) ** 2),
-           "conical": float(mrr[2] * abs(a[2]) ** 2 + mrr[3] * abs(a[3]) ** 2)}
+    kin = float(np.real(v.conj() @ Mf @ v)) or 1.0
+    out = {"translational": float(mrr[0] * abs(a[0]) ** 2 + mrr[1] * abs(a[1]) ** 2) / kin,
+           "conical": float(mrr[2] * abs(a[2]) ** 2 + mrr[3] * abs(a[3]) ** 2) / kin}
     if Mf.shape[0] > n:
         vh = v[n:]
-        out["housing"] = float(np.real(vh.conj() @ Mf[n:, n:] @ vh))
-    return max(out, key=out.get)
+        out["housing"] = float(np.real(vh.conj() @ Mf[n:, n:] @ vh)) / kin
+    kind = "bending" if bending > 0.5 else max(out, key=out.get)
+    return kind, {"bending": bending, **out}
 
 
 def modes_at(lin: FlexLinear, speed: float, *, model: str = "reduced",
@@ -163,15 +183,17 @@ def modes_at(lin: FlexLinear, speed: float, *, model: str = "reduced",
             _, U = np.linalg.eigh(Q.conj().T @ H @ Q)
             shapes[:, i:j] = Q @ U
         i = j
+    tols = whirl_tolerance(lam)
     out = []
     for k in range(len(lam)):
         v = P @ shapes[:, k]
         scale = float(np.real(v.conj() @ Mf @ v)) or 1.0
         h = float(np.real(v.conj() @ Hf @ v))
         lk = complex(lam[k])
-        out.append(Mode(float(speed), lk.imag / (2 * np.pi), -lk.real / abs(lk) + 0.0,
-                        _whirl(h, v, Mf, pairs, scale), _kind(system, Mf, Kf, v), lk,
-                        v / np.sqrt(scale)))
+        whirl, ratio = _whirl(h, v, Mf, pairs, scale, tols[k], speed)
+        kind, shares = _kind(system, Mf, Kf, v)
+        out.append(Mode(float(speed), lk.imag / (2 * np.pi), _zeta(lk), whirl, kind, lk,
+                        v / np.sqrt(scale), ratio, shares))
     return out
 
 
@@ -210,6 +232,21 @@ def campbell(lin: FlexLinear, speeds, refine: int = 50, model: str = "reduced") 
     check_speeds(lin.system, np.atleast_1d(np.asarray(speeds, dtype=float)))
     return campbell_from(lambda w: modes_at(lin, w, model=model), speeds,
                          excitation_lines(lin.system), refine)
+
+
+def orbits_along(system: FlexibleSystem, mode: Mode, points: int = 49):
+    """``(z, x, y)``: the node positions and each node's whirl orbit over one period,
+    ``x[i, j] = Re(X_i e^{i theta_j})`` (and ``y``) for ``theta`` from 0 to 2 pi
+    (``points`` values, both ends included), the phase and scale chosen so that the largest
+    x or y amplitude is 1 and real at ``theta = 0`` (as :func:`shapes_along`, which is the
+    ``theta = 0`` column). A forward mode turns from +x to +y as ``theta`` grows."""
+    nn = len(system.rotor.nodes)
+    X, Y = mode.shape[0:4 * nn:4], mode.shape[1:4 * nn:4]
+    xy = np.concatenate([X, Y])
+    ref = xy[int(np.argmax(np.abs(xy)))]
+    e = np.exp(1j * np.linspace(0.0, 2 * np.pi, int(points)))
+    return (system.rotor.nodes.copy(), np.real(np.outer(X / ref, e)),
+            np.real(np.outer(Y / ref, e)))
 
 
 def shapes_along(system: FlexibleSystem, mode: Mode):

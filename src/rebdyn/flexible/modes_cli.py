@@ -6,14 +6,45 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["flexible_modes_data", "flexible_modes", "to_json"]
+__all__ = ["flexible_modes_data", "flexible_modes", "to_json", "mode_line", "static_line",
+           "critical_line"]
 
 DEFAULT_SPEEDS = "0:20000:41"
 
 
-def flexible_modes_data(case: str, speeds: str | None = None, sets=None):
+def mode_line(m: dict) -> str:
+    """One printed mode (``Mode.to_dict()``): frequency, damping ratio, whirl, kind and the
+    energy share behind the kind (bending: of the potential energy; the others: of the
+    kinetic energy)."""
+    share = m.get("shares", {}).get(m["kind"])
+    of = "potential" if m["kind"] == "bending" else "kinetic"
+    tail = f" ({100 * share:.0f} % of the {of} energy)" if share is not None else ""
+    return (f"  {m['frequency']:10.2f} Hz  zeta = {m['damping_ratio']:.4f}  {m['whirl']:8s}  "
+            f"{m['kind']}{tail}")
+
+
+def critical_line(x: dict) -> str:
+    """One printed critical speed (a ``Campbell.critical_speeds`` entry)."""
+    share = x.get("share")
+    tail = f" ({100 * share:.0f} %)" if share is not None and math.isfinite(share) else ""
+    return (f"  {x['speed'] * 30 / math.pi:10.0f} rpm  {x['line']:>14s}  "
+            f"{x['frequency']:9.2f} Hz  {x['whirl']} {x['kind']}{tail}")
+
+
+def static_line(s: dict) -> str:
+    """One support of a flexible rotor at its static equilibrium (the ``to_json`` entry)."""
+    W, u = s["reaction"], s["displacement"]
+    return (f"  {s['name']:>12s}  node {s['node']:3d} (z = {s['z'] * 1e3:8.2f} mm)  "
+            f"Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N  ux = {u[0] * 1e6:8.3f} um  "
+            f"uy = {u[1] * 1e6:8.3f} um")
+
+
+def flexible_modes_data(case: str, speeds: str | None = None, sets=None,
+                        cycle_points: int | None = None):
     """``(FlexibleSystem, FlexLinear, Campbell)`` of a flexible case; speeds in rpm
-    ``START:STOP:COUNT`` (default: the case's ``[modes] speeds``)."""
+    ``START:STOP:COUNT`` (default: the case's ``[modes] speeds``); ``cycle_points`` cage
+    angles per element-pass cycle of the bearings' averaged tangent (default 64)."""
+    from ..bearings.averaging import DEFAULT_POINTS
     from ..cases.supports import parse_modes_speeds
     from .case import build_flexible_system, read_flexible_case
     from .modes import campbell, linearise
@@ -22,7 +53,7 @@ def flexible_modes_data(case: str, speeds: str | None = None, sets=None):
     system = build_flexible_system(c, base)
     spec = c.modes.speeds if speeds is None else speeds
     w = parse_modes_speeds(spec, "--speeds" if speeds is not None else "modes.speeds")
-    lin = linearise(system)
+    lin = linearise(system, DEFAULT_POINTS if cycle_points is None else cycle_points)
     return system, lin, campbell(lin, w)
 
 
@@ -42,11 +73,12 @@ def to_json(system, lin, c) -> dict:
 
 
 def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_out=False,
-                   count: int = 6) -> None:
+                   count: int = 6, cycle_points: int | None = None) -> None:
     """Print (or ``--json``) the modes and critical speeds; write the figures asked for."""
+    from ..bearings.averaging import LINEARISATION
     from ..cli.common import print_json
 
-    system, lin, c = flexible_modes_data(case, speeds, sets)
+    system, lin, c = flexible_modes_data(case, speeds, sets, cycle_points)
     if plot or shapes:
         import matplotlib
 
@@ -59,7 +91,10 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
 
         if plot:
             top = 1.15 * max((m.frequency for m in c.modes[-1][:count]), default=1.0)
-            ax = plot_campbell(c, max_frequency=top)
+            from pathlib import Path
+
+            name = Path(case).stem if str(case).lower().endswith(".toml") else case
+            ax = plot_campbell(c, max_frequency=top, title=f"Campbell diagram: {name}")
             save_figure(ax.figure, plot)
             plt.close(ax.figure)
         if shapes:
@@ -68,22 +103,20 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
         print_json(to_json(system, lin, c))
         return
     nodes = system.rotor.nodes
+    print(LINEARISATION.format(points=lin.cycle_points))
     print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, {len(system.supports)} "
           "supports):")
-    for i, s in enumerate(system.supports):
-        W = lin.reactions[i]
-        print(f"  {s.name:>12s}  node {s.node:3d} (z = {nodes[s.node] * 1e3:8.2f} mm)  "
-              f"Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N")
+    for sup in to_json(system, lin, c)["static"]["supports"]:
+        print(static_line(sup))
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
     for m in c.modes[0][:max(count, 1)]:
-        print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+        print(mode_line(m.to_dict()))
     if c.critical_speeds:
         print("critical speeds:")
         for x in c.critical_speeds:
-            print(f"  {x['speed'] * 30 / math.pi:10.0f} rpm  {x['line']:>10s}  "
-                  f"{x['frequency']:9.2f} Hz  {x['whirl']} {x['kind']}")
+            print(critical_line(x))
     else:
         print("no critical speed in the speed range")
     for f in (plot, shapes):
         if f:
-            print(f"wrote {f}")
+            print(f"figure: {f}")

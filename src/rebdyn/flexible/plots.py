@@ -61,46 +61,56 @@ def runup_figure(ds, path, node: str = "disk0"):
 
 
 def mode_shapes_figure(system, modes, path):
-    """Write the mode shapes along the shaft: for each mode, the real x and y deflections
-    at the nodes (phase and scale: the largest component +1,
-    :func:`rebdyn.flexible.modes.shapes_along`) against the axial position, supports as
-    triangles and disks as bars."""
+    """Write the mode shapes along the shaft, each as its whirl: for each mode, in 3-D
+    (axial position, x, y), the orbit every node traces over one period (thin,
+    :func:`rebdyn.flexible.modes.orbits_along`; phase and scale: the largest component 1),
+    the shaft's deflected line at one instant (solid, a dot at each node) and a twelfth of a
+    period later (dotted: the sense of the whirl), supports as triangles and disks as
+    bars."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from ..plotting.bearing import save_figure
-    from .modes import shapes_along
+    from .modes import orbits_along
 
     k = max(len(modes), 1)
     cols = 2 if k > 1 else 1
     rows = (k + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 2.4 * rows), squeeze=False,
-                             sharex=True)
-    nodes = system.rotor.nodes
+    fig = plt.figure(figsize=(4.6 * cols, 2.9 * rows))
+    nodes = 1e3 * system.rotor.nodes
+    step = None
     for j, m in enumerate(modes):
-        ax = axes[j // cols][j % cols]
-        z, x, y = shapes_along(system, m)
-        ax.axhline(0.0, color="0.6", lw=0.6)
-        ax.plot(1e3 * z, x, "-o", ms=3, label="x")
-        ax.plot(1e3 * z, y, "--s", ms=3, label="y")
+        ax = fig.add_subplot(rows, cols, j + 1, projection="3d")
+        z, x, y = orbits_along(system, m)
+        z = 1e3 * z
+        step = max(1, (x.shape[1] - 1) // 12)
+        ax.plot(z, np.zeros_like(z), np.zeros_like(z), color="0.6", lw=0.6)
+        for i in range(len(z)):
+            ax.plot(np.full(x.shape[1], z[i]), x[i], y[i], color="C0", lw=0.7, alpha=0.7)
+        ax.plot(z, x[:, 0], y[:, 0], "-o", color="k", ms=2.5, lw=1.3)
+        ax.plot(z, x[:, step], y[:, step], ":", color="k", lw=1.0)
         for s in system.supports:
-            ax.plot(1e3 * nodes[s.node], -1.15, "^", color="k", ms=7)
+            ax.plot([nodes[s.node]], [0.0], [-1.25], "^", color="k", ms=6)
         for d in system.rotor.disk_nodes:
-            ax.axvline(1e3 * nodes[d], color="C3", lw=3, alpha=0.3)
-        ax.set_ylim(-1.3, 1.2)
-        ax.set_title(f"mode {j + 1}: {m.frequency:.1f} Hz, {m.whirl} {m.kind}", fontsize=9)
-        ax.grid(alpha=0.3)
-        if j == 0:
-            ax.legend(fontsize=7, loc="upper right")
-    for j in range(len(modes), rows * cols):
-        axes[j // cols][j % cols].axis("off")
-    for ax in axes[-1]:
-        ax.set_xlabel("axial position (mm)")
+            ax.plot([nodes[d]] * 2, [0.0, 0.0], [-1.1, 1.1], color="C3", lw=3, alpha=0.3)
+        ax.set_ylim(-1.1, 1.1)
+        ax.set_zlim(-1.3, 1.1)
+        ax.set_xlabel("axial position (mm)", fontsize=7, labelpad=-2)
+        ax.set_ylabel("x", fontsize=7, labelpad=-8)
+        ax.set_zlabel("y", fontsize=7, labelpad=-8)
+        ax.tick_params(labelsize=6, pad=0)
+        ax.set_yticks([-1, 0, 1])
+        ax.set_zticks([-1, 0, 1])
+        ax.set_box_aspect((2.4, 1.0, 1.0), zoom=1.4)
+        ax.view_init(elev=18, azim=-62)
+        whirl = "no whirl" if m.whirl == "none" else m.whirl
+        ax.set_title(f"mode {j + 1}: {m.frequency:.1f} Hz, {whirl} {m.kind}", fontsize=9)
     speed = modes[0].speed * 30 / np.pi if modes else 0.0
-    fig.suptitle(f"mode shapes at {speed:.0f} rpm (supports: triangles, disks: bars)",
-                 fontsize=10)
-    fig.tight_layout()
+    fig.suptitle(f"mode shapes at {speed:.0f} rpm: whirl orbits at the nodes, the shaft at one "
+                 "instant (solid)\nand 1/12 period later (dotted); supports: triangles, disks: "
+                 "bars", fontsize=9)
+    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.03, top=0.88, wspace=0.05, hspace=0.15)
     save_figure(fig, path)
     plt.close(fig)
