@@ -10,9 +10,9 @@ linearisation is their mean ``Kbar = (1/T) int_T K(phi) dphi``.
 ``delta^(n - 1)`` from zero (``n = 10/9`` for a line contact: ``delta^(1/9)``, almost a
 step), so the plain mean over evenly spaced cage angles converges only as about ``1/N``
 with an error that oscillates with where the events fall between the samples (an NU208 ECP
-with 40 um clearance under 2 kN: kxx 0.22 % off at 64 angles, 0.02 % at 1024). Here the cycle is split at those
-events, found by bisection on which elements are loaded, and each smooth piece is
-integrated by Gauss-Legendre in a graded variable ``phi = a + (b - a) I_t(q, q)``
+with 40 um clearance under 2 kN: kxx 0.22 % off at 64 angles, 0.02 % at 1024). Here the
+cycle is split at those events, found by bisection on which elements are loaded, and each
+smooth piece integrated by Gauss-Legendre in a graded variable ``phi = a + (b - a) I_t(q, q)``
 (``I`` the regularised incomplete beta function, ``q = 9``) that flattens the
 ``delta^(1/9)`` (and a ball's ``delta^(1/2)``) onset at the piece's ends: on that NU208,
 kxx at the default 64 points is within 1e-6 of its value at 1024

@@ -158,7 +158,6 @@ def _cycle_tangent(model, W, phi):
     """The tangent averaged over one element-pass cycle under ``W`` from ``phi``
     (:func:`rebdyn.bearings.averaging.cycle_tangent`), None without a load."""
     from ..bearings.averaging import cycle_tangent
-
     from ..errors import ComputationError
 
     if not np.any(W):
