@@ -43,13 +43,16 @@ def _ross_sorted(res, k=6):
 def test_modes_match_ross_run_modal(ross_rotor, ross_flex, speed):
     """Damped frequencies and damping ratios of the first six modes within 0.5 % of ROSS's
     ``run_modal`` (measured: <= 0.12 % and about 0.4 %), and the same whirl wherever ROSS calls
-    a mode Forward or Backward (it says Mixed when the nodes disagree)."""
+    a mode Forward or Backward (it says Mixed when the nodes disagree); at rest none has one."""
     res = ross_rotor.run_modal(speed, num_modes=16)
     o = _ross_sorted(res)
     ours = modes_at(_lin(ross_flex, 4 * res.wn[o][-1]), speed)[:6]
     np.testing.assert_allclose([2 * np.pi * m.frequency for m in ours], res.wd[o], rtol=5e-3)
     np.testing.assert_allclose([m.damping_ratio for m in ours], res.damping_ratio[o],
                                rtol=5e-3)
+    if speed == 0.0:  # at rest a mode has no whirl direction (ROSS labels rounding there)
+        assert {m.whirl for m in ours} == {"none"}
+        return
     rw = res.whirl_direction()[o]
     checked = 0
     for m, w in zip(ours, rw, strict=True):
@@ -78,13 +81,15 @@ def test_campbell_matches_ross_run_campbell(ross_rotor, ross_flex):
 def test_forward_rises_and_backward_falls_with_speed(ross_flex):
     """The gyroscopic split: over 0 -> 1500 rad/s, each pair's forward branch (conical and
     bending pairs, where the split is large) rises and its backward branch falls; at rest
-    the isotropic rotor's repeated pair is rotated to one forward, one backward."""
+    the isotropic rotor's repeated pair is rotated to the two circular orbits (whirl ratio
+    +1 and -1), labelled 'none': a shaft at rest gives no sense to forward."""
     iso = LinearBearing(np.diag([KXX, KXX]), np.diag([CXX, CXX]))
     sysm = FlexibleSystem(ross_flex, [FlexSupport("A", 0, iso), FlexSupport("B", 6, iso)],
                           20000.0)
     lin = linearise(sysm)
     m0 = modes_at(lin, 0.0)[:6]
-    assert sorted(m.whirl for m in m0[:2]) == ["backward", "forward"]
+    assert [m.whirl for m in m0[:2]] == ["none", "none"]
+    np.testing.assert_allclose(sorted(m.whirl_ratio for m in m0[:2]), [-1.0, 1.0], atol=1e-9)
     a, b = modes_at(lin, 1400.0)[:6], modes_at(lin, 1500.0)[:6]
     for k in (2, 3, 4, 5):
         df = b[k].frequency - a[k].frequency
@@ -242,7 +247,7 @@ def test_cli_modes_on_the_builtin_flexible_case(tmp_path, capsys):
                "--plot", str(camp), "--shapes", str(shapes)])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"static", "speeds", "modes", "critical_speeds"}
+    assert set(out) == {"linearisation", "static", "speeds", "modes", "critical_speeds"}
     sup = out["static"]["supports"]
     assert [s["node"] for s in sup] == [1, 7]
     assert sum(s["reaction"][1] for s in sup) < 0  # the bearings hold the rotor up
@@ -256,3 +261,46 @@ def test_cli_modes_on_the_builtin_flexible_case(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err.startswith("rebdyn: error: --dofs 'planar' is invalid for a flexible case")
     assert "\n" not in err
+
+
+def test_flexible_and_modes_agree_on_one_linearisation(capsys):
+    """``rebdyn flexible`` and ``rebdyn modes`` on the built-in flexible rotor at the case's
+    speed: the same modes (Hz, damping ratio, whirl, kind) from the same linearisation
+    (the cycle-averaged tangent, named in both outputs), and the averaging points settable
+    (twice the default moves no frequency by 2e-4: the default is converged)."""
+    import math
+
+    from rebdyn.bearings.averaging import DEFAULT_POINTS
+    from rebdyn.cli import main
+
+    def run(*args):
+        assert main([*args, "--json"]) == 0
+        return json.loads(capsys.readouterr().out)
+
+    flex = run("flexible", "flexible-rotor")
+    w = flex["speed"]
+    spec = f"0:{w * 30 / math.pi!r}:2"
+    modes = run("modes", "flexible-rotor", "--speeds", spec)
+    lin = {"kind": "cycle-averaged tangent", "cycle_points": DEFAULT_POINTS}
+    assert flex["linearisation"] == modes["linearisation"] == lin
+    at = [m for m in modes["modes"] if m["speed"] > 0]
+    assert at[0]["speed"] == pytest.approx(w, rel=1e-12)
+    rows = flex["frequencies"]
+    assert len(rows) >= 4
+    for r, m in zip(rows, at, strict=False):
+        assert r["frequency"] == pytest.approx(m["frequency"], rel=1e-9)
+        assert r["damping_ratio"] == pytest.approx(m["damping_ratio"], rel=1e-9, abs=1e-12)
+        assert (r["whirl"], r["kind"]) == (m["whirl"], m["kind"])
+    fine = run("modes", "flexible-rotor", "--speeds", spec, "--cycle-points",
+               str(2 * DEFAULT_POINTS))
+    assert fine["linearisation"]["cycle_points"] == 2 * DEFAULT_POINTS
+    for a, b in zip(at, [m for m in fine["modes"] if m["speed"] > 0], strict=True):
+        assert a["frequency"] == pytest.approx(b["frequency"], rel=2e-4)
+    # the text outputs say which linearisation, in Hz and rpm both
+    assert main(["flexible", "flexible-rotor"]) == 0
+    text = capsys.readouterr().out
+    assert main(["modes", "flexible-rotor", "--speeds", spec]) == 0
+    text2 = capsys.readouterr().out
+    for t in (text, text2):
+        assert f"averaged over one element-pass cycle ({DEFAULT_POINTS} points per cycle)" in t
+        assert " Hz " in t and "rad/s" not in t

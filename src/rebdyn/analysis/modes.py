@@ -43,6 +43,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..assembly import Layout, cycle_averaged_stiffness, static_equilibrium
+from ..bearings.averaging import DEFAULT_POINTS
 from ..errors import InputError
 from ..supports import SupportedRotor
 
@@ -102,7 +103,7 @@ def whirl_direction(mode: Mode) -> str | None:
     return mode.whirl if mode.whirl in ("forward", "backward") else None
 
 
-def linearise(system: SupportedRotor, cycle_points: int = 64) -> LinearSystem:
+def linearise(system: SupportedRotor, cycle_points: int = DEFAULT_POINTS) -> LinearSystem:
     """The matrices of Eq. S5 about the static equilibrium."""
     layout = Layout(system)
     eq = static_equilibrium(system)
@@ -348,7 +349,7 @@ def excitation_lines(system: SupportedRotor) -> dict:
     return lines
 
 
-def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = 64,
+def campbell(system: SupportedRotor | LinearSystem, speeds, cycle_points: int = DEFAULT_POINTS,
              refine: int = 50) -> Campbell:
     """Modes at each speed and the crossings of each mode with each excitation line.
 

@@ -6,17 +6,19 @@ Under a fixed load ``W`` the bearing's equilibrium ``u_e(phi)`` and tangent
 ``K(phi) = dWb/du (u_e(phi), phi)`` repeat with the element pass ``T = 2 pi / Z``; the
 linearisation is their mean ``Kbar = (1/T) int_T K(phi) dphi``.
 
-``K(phi)`` is not smooth: where an element enters or leaves contact its stiffness grows as
-``delta^(n - 1)`` from zero (``n = 10/9`` for a line contact: ``delta^(1/9)``, almost a
-step), so the plain mean over evenly spaced cage angles converges only as about ``1/N``
-with an error that oscillates with where the events fall between the samples (an NU208 ECP
-with 40 um clearance under 2 kN: kxx 0.22 % off at 64 angles, 0.02 % at 1024). Here the
-cycle is split at those events, found by bisection on which elements are loaded, and each
-smooth piece integrated by Gauss-Legendre in a graded variable ``phi = a + (b - a) I_t(q, q)``
-(``I`` the regularised incomplete beta function, ``q = 9``) that flattens the
-``delta^(1/9)`` (and a ball's ``delta^(1/2)``) onset at the piece's ends: on that NU208,
-kxx at the default 64 points is within 1e-6 of its value at 1024
-(``tests/unit/test_cycle_tangent.py`` checks 1e-5 against 256 points).
+``K(phi)`` is not smooth: it jumps where an element enters or leaves contact (and a roller's
+slices enter one by one under a tilt), so the plain mean over evenly spaced cage angles
+converges only as about ``1/N``, with an error that oscillates with where the jumps fall
+between the samples (an NU208 ECP with 40 um clearance under 2 kN: kxx 0.22 % off at 64
+angles, 0.02 % at 1024). Here the cycle is split where the set of loaded elements changes
+(found by bisection) and each piece is averaged by the midpoint rule, its share of the
+points by its length: the element jumps then cost nothing and what is left converges
+without the oscillation (that NU208: 0.05 % at 64, 0.01 % at 256). A Gauss rule on the
+pieces was tried and dropped: the slices' onsets inside a piece (a tilted roller) make it
+oscillate by 0.3 %. At the default, :data:`DEFAULT_POINTS` = 256, kxx is within 1e-4 of
+its value at 1024 points on that NU208 and on an NU205 ECP under a tilt
+(``tests/unit/test_cycle_tangent.py``), and within 3.4e-4 on the flexible-rotor case's
+bearings (frequencies: 1e-4).
 """
 
 from __future__ import annotations
@@ -31,12 +33,11 @@ from .quasi_static import static_equilibrium
 __all__ = ["CycleTangent", "cycle_tangent", "DEFAULT_POINTS", "LINEARISATION"]
 
 #: the default number of cage angles per cycle (the detection grid and the quadrature nodes)
-DEFAULT_POINTS = 64
+DEFAULT_POINTS = 256
 #: the one line the commands print to say which linearisation their numbers come from
 LINEARISATION = ("bearings linearised at the static equilibrium: tangent stiffness averaged "
                  "over one element-pass cycle ({points} points per cycle)")
 
-_GRADING = 9  # q of the graded variable: delta^(1/9) onset -> smooth
 _BISECTIONS = 40
 
 
@@ -63,24 +64,17 @@ class CycleTangent:
     points: int
 
 
-def _gauss_graded(m: int, q: int = _GRADING):
-    """Nodes ``s`` in (0, 1) and weights of ``int_0^1 f(s) ds`` by ``m``-point Gauss-Legendre
-    in ``t`` with ``s = I_t(q, q)``."""
-    from scipy.special import beta, betainc
-
-    x, w = np.polynomial.legendre.leggauss(m)
-    t = 0.5 * (x + 1.0)
-    s = betainc(q, q, t)
-    ds = t ** (q - 1) * (1.0 - t) ** (q - 1) / beta(q, q)
-    return s, 0.5 * w * ds
+def _midpoints(m: int):
+    """Nodes ``s`` in (0, 1) and weights of the ``m``-point midpoint rule on [0, 1]."""
+    return (np.arange(m) + 0.5) / m, np.full(m, 1.0 / m)
 
 
 def cycle_tangent(model: BearingModel, W, phi0: float = 0.0,
                   points: int = DEFAULT_POINTS) -> CycleTangent:
     """``Kbar``: the tangent stiffness at the equilibrium under ``W`` (5,) averaged over the
     element-pass cycle ``[phi0, phi0 + 2 pi / Z)`` (see the module). ``points`` (>= 8)
-    cage angles, evenly spaced, find the contact events; ``points`` Gauss nodes, shared out
-    over the pieces between events by length (at least 8 each), integrate them."""
+    cage angles, evenly spaced, find the contact events; about ``points`` midpoints, shared
+    out over the pieces between events by length (at least 8 each), average them."""
     from ..errors import InputError
 
     if isinstance(points, bool) or not isinstance(points, int | np.integer) or points < 8:
@@ -123,7 +117,7 @@ def cycle_tangent(model: BearingModel, W, phi0: float = 0.0,
         if b - a <= 0.0:
             continue
         m = max(8, int(round(points * (b - a) / T)))
-        s, w = _gauss_graded(m)
+        s, w = _midpoints(m)
         angles.append(a + (b - a) * s)
         weights.append(w * (b - a) / T)
     angles = np.concatenate(angles)

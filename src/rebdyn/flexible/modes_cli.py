@@ -62,6 +62,7 @@ def to_json(system, lin, c) -> dict:
     the node's axial position), SI."""
     nodes = system.rotor.nodes
     return {
+        "linearisation": {"kind": "cycle-averaged tangent", "cycle_points": lin.cycle_points},
         "static": {"supports": [
             {"name": s.name, "node": s.node, "z": float(nodes[s.node]),
              "reaction": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
