@@ -5,6 +5,8 @@ The ROSS rotor and its FlexibleRotor are built once per session (tests/unit/conf
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -304,3 +306,30 @@ def test_cli_bearing_writes_a_ross_element(tmp_path):
     K, _ = linearised_coefficients(build_model(catalogue.get("NU205 ECP")), (0.0, -2000.0),
                                    cage_angle=math.atan2(-2000.0, 0.0))
     np.testing.assert_allclose(el.K(0)[:2, :2], K[:2, :2], rtol=1e-9)
+
+
+def test_cli_bearing_ross_prints_what_it_writes(tmp_path, capsys):
+    """``rebdyn bearing ... --ross FILE`` prints the coefficients it writes (the
+    cycle-averaged tangent, the table's 'cycle k' column) and the file's path, and says
+    which stiffness the table's 'alt. k' (one cage angle) is."""
+    import re
+
+    from rebdyn.cli import main
+
+    path = tmp_path / "b.toml"
+    assert main(["bearing", "NU205 ECP", "--fy", "-2 kN", "--ross", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert f"written: {path}" in out
+    assert "alt. k: the tangent dW/du at this cage angle" in out
+    el = rs.BearingElement.load(str(path))
+    printed = dict(re.findall(r"(k[xyz]{2}) = (\S+) N/um", out))
+    assert float(printed["kxx"]) * 1e6 == pytest.approx(el.K(0)[0, 0], rel=1e-3)
+    assert float(printed["kyy"]) * 1e6 == pytest.approx(el.K(0)[1, 1], rel=1e-3)
+    row = next(line for line in out.splitlines() if line.startswith("y "))
+    cycle_kyy = float(row.split()[-2])  # the last column: cycle k
+    assert cycle_kyy == pytest.approx(float(printed["kyy"]), rel=1e-12)
+    assert main(["bearing", "NU205 ECP", "--fy", "-2 kN", "--ross", str(path), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["ross"]["path"] == str(path)
+    assert d["ross"]["kyy"] == pytest.approx(el.K(0)[1, 1], rel=1e-12)
+    assert d["cycle_averaged_stiffness"][1][1] == pytest.approx(d["ross"]["kyy"], rel=1e-12)

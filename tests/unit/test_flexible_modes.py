@@ -304,3 +304,29 @@ def test_flexible_and_modes_agree_on_one_linearisation(capsys):
     for t in (text, text2):
         assert f"averaged over one element-pass cycle ({DEFAULT_POINTS} points per cycle)" in t
         assert " Hz " in t and "rad/s" not in t
+
+
+def test_mode_shape_orbits_are_the_whirl(ross_flex):
+    """On isotropic supports at speed every mode whirls in circles: the orbits of
+    ``orbits_along`` (what the mode-shape figure draws) keep their radius over the period
+    at every node and turn +x -> +y for a forward mode, the other way for a backward one;
+    the real parts alone (``shapes_along``) are the theta = 0 column, a planar snapshot."""
+    from rebdyn.flexible.modes import orbits_along, shapes_along
+
+    iso = LinearBearing(np.diag([KXX, KXX]), np.diag([CXX, CXX]))
+    sysm = FlexibleSystem(ross_flex, [FlexSupport("A", 0, iso), FlexSupport("B", 6, iso)],
+                          20000.0)
+    ms = modes_at(linearise(sysm), 1500.0)[:6]
+    assert {m.whirl for m in ms} == {"forward", "backward"}
+    for m in ms:
+        z, x, y = orbits_along(sysm, m)
+        r = np.hypot(x, y)
+        assert r.max() == pytest.approx(1.0, rel=1e-9)
+        big = r[:, 0] > 1e-3
+        np.testing.assert_allclose(r[big], r[big, :1] * np.ones_like(r[big]), rtol=1e-9)
+        turn = np.unwrap(np.arctan2(y[big], x[big]), axis=1)
+        sense = np.sign(turn[:, -1] - turn[:, 0])
+        assert set(sense) == {1.0 if m.whirl == "forward" else -1.0}
+        _, x0, y0 = shapes_along(sysm, m)
+        np.testing.assert_allclose(x0, x[:, 0], atol=1e-12)
+        np.testing.assert_allclose(y0, y[:, 0], atol=1e-12)
