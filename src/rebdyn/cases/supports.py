@@ -122,7 +122,8 @@ class DampingTable(_Strict):
 
 class ModelTable(_Strict):
     dofs: Literal["planar", "lateral", "all"] = "lateral"
-    cycle_points: int = Field(64, ge=4)
+    #: cage angles per element-pass cycle of the bearings' averaged tangent (rebdyn modes)
+    cycle_points: int = Field(256, ge=8)
     force: str = "restoring"
 
 

@@ -13,7 +13,8 @@ def modes_data(case: str, speeds: str | None = None, sets: list[str] | None = No
                dofs: str | None = None, cycle_points: int | None = None):
     """``(SupportedRotor, Campbell, equilibrium, cycle points)`` of a built-in case or TOML
     file; ``cycle_points``: cage angles per element-pass cycle of the bearings' averaged
-    tangent (default :data:`rebdyn.bearings.averaging.DEFAULT_POINTS`)."""
+    tangent (default: a supports case's ``[model] cycle_points``, else
+    :data:`rebdyn.bearings.averaging.DEFAULT_POINTS`)."""
     from ..analysis.modes import campbell, linearise
     from ..bearings.averaging import DEFAULT_POINTS
     from ..cases.loader import read_case
@@ -29,12 +30,14 @@ def modes_data(case: str, speeds: str | None = None, sets: list[str] | None = No
         sc, base = got
         system = build_supported_rotor(sc, base, dofs)
         spec = sc.modes.speeds if speeds is None else speeds
+        points = sc.model.cycle_points
     else:
         c, base = read_case(case, sets)
         system = supported_rotor_from_case(c, base, dofs)
         spec = "0:20000:41" if speeds is None else speeds
+        points = DEFAULT_POINTS  # its [model] cycle_points sets the force tables
     w = parse_modes_speeds(spec, "--speeds" if speeds is not None else "modes.speeds")
-    points = DEFAULT_POINTS if cycle_points is None else cycle_points
+    points = points if cycle_points is None else cycle_points
     lin = linearise(system, points)
     return system, campbell(lin, w), lin.equilibrium, points
 
@@ -65,7 +68,7 @@ def modes_cmd(
                                "shaft at the first speed (FILE.png, .svg, .pdf)."),
     cycle_points: int = typer.Option(None, "--cycle-points", help="Cage angles per "
                                      "element-pass cycle of the bearings' averaged tangent "
-                                     "(default 256; docs/supports.md, \"Linear analysis\")."),
+                                     "(default: a supports case's [model] cycle_points, 256)."),
 ) -> None:
     """Natural frequencies, whirl, mode kinds and critical speeds about the static equilibrium.
 

@@ -86,7 +86,7 @@ def flexible_cmd(
     for sup in info["supports"]:
         typer.echo(static_line(sup))
     typer.echo(f"modes at {info['speed'] * 30 / math.pi:.0f} rpm (reduced model; the full "
-               "model beside it, without the modal zeta):")
+               "model's frequency beside it):")
     for r in info["frequencies"]:
         typer.echo(mode_line(r) + f"  full {r['full_frequency']:10.2f} Hz "
                    f"({100 * r['error']:+.3f} %)")
