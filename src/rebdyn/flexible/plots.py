@@ -103,7 +103,7 @@ def mode_shapes_figure(system, modes, path):
         ax.tick_params(labelsize=6, pad=0)
         ax.set_yticks([-1, 0, 1])
         ax.set_zticks([-1, 0, 1])
-        ax.set_box_aspect((2.4, 1.0, 1.0), zoom=1.4)
+        ax.set_box_aspect((2.4, 1.0, 1.0), zoom=1.3)
         ax.view_init(elev=18, azim=-62)
         whirl = "no whirl" if m.whirl == "none" else m.whirl
         ax.set_title(f"mode {j + 1}: {m.frequency:.1f} Hz, {whirl} {m.kind}", fontsize=9)
