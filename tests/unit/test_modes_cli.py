@@ -2,6 +2,7 @@
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -69,6 +70,32 @@ def test_plot_and_text_output(tmp_path, capsys):
     out = capsys.readouterr().out
     assert rc == 0 and png.stat().st_size > 1000
     assert "critical speeds:" in out and "1x" in out
+    first = out.splitlines()[0]
+    assert first == ("bearings linearised at the static equilibrium: tangent stiffness averaged "
+                     "over one element-pass cycle (256 points per cycle)")
+    assert "% of the kinetic energy)" in out and f"figure: {png}" in out
+
+
+def test_campbell_figure_names_the_case_and_keeps_the_legend_off_the_data(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rebdyn.cli.modes_cmd import _title, modes_data
+    from rebdyn.plotting.modes import plot_campbell
+
+    path = write(tmp_path)
+    _, c, _, _ = modes_data(path, "0:30000:7")
+    ax = plot_campbell(c, title=_title(path))
+    assert ax.get_title() == f"Campbell diagram: {Path(path).stem}"
+    fig = ax.figure
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    assert ax.get_legend().get_window_extent(r).x0 >= ax.get_window_extent(r).x1
+    # one line per tracked mode (not per sorted column), each on its own branch
+    assert len([ln for ln in ax.get_lines() if ln.get_color() == "0.6"]) == c.tracks.shape[1]
+    plt.close(fig)
 
 
 def test_paper_case_as_one_support(capsys):
