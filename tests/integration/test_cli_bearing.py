@@ -140,14 +140,15 @@ _CELL = re.compile(r"(?<= )(-?\d[\d.]*(?:e[-+]\d+)?|inf|-)"
 
 
 def _table_rows(stdout: str) -> dict[str, list[tuple[float, str]]]:
-    """The five direction rows of the bearing table: name -> [(value, unit)] x 5 columns."""
+    """The five direction rows of the bearing table: name -> [(value, unit)] x 5 columns, and
+    a sixth, ``cycle k`` (the cycle-averaged tangent), with a load."""
     rows = {}
     for line in stdout.splitlines():
         name = line.split(" ", 1)[0]
         if name in ("x", "y", "z", "theta_x", "theta_y"):
             cells = _CELL.findall(line)
             # every column is 'number unit' and consecutive columns are apart
-            assert len(cells) == 5, line
+            assert len(cells) == 6, line
             assert not re.search(r"(um|urad|N)[-\d]", line), line
             assert all(u or v == "-" for v, u in cells), line
             rows[name] = [(None if v == "-" else float(v), u) for v, u in cells]
