@@ -5,18 +5,25 @@ theta_y]`` relative to the housing centre. Its mass matrix is
 ``M = diag(m, m, m, Ib, Ib)`` and its gyroscopic matrix (Eq. 1) has
 ``G[theta_x, theta_y] = +Ip ws``, ``G[theta_y, theta_x] = -Ip ws``.
 
-Two unbalance models are offered, plus none (see ``docs/dynamics.md``):
+Three unbalance models are offered, plus none (see ``docs/dynamics.md``):
 
-- ``paper``, the dynamic eccentricity of Eqs. 2-4: the mass centre O' is at
-  ``r = u + eps [sin theta_s, cos theta_s]`` from the housing centre and
-  ``Fe = m ws^2 r``; it contains a centrifugal term ``m ws^2 u`` that acts as a
-  negative stiffness;
-- ``classical``: the rotating force ``Fe = m eps ws^2 [sin theta_s, cos theta_s]``.
+- ``paper``, the dynamic eccentricity of Eqs. 2-4, turning with the shaft: the
+  mass centre O' is at ``r = u + eps [-sin theta_s, cos theta_s]`` from the
+  housing centre and ``Fe = m ws^2 r``; it contains a centrifugal term
+  ``m ws^2 u`` that acts as a negative stiffness;
+- ``classical``: the rotating force ``Fe = m eps ws^2 [-sin theta_s, cos theta_s]``;
+- ``paper-as-printed``: Eqs. 2-4 with the signs as printed, ``r = u + eps [sin
+  theta_s, cos theta_s]``: a mass centre turning from +y towards +x, against the
+  shaft, its cage and the gyroscopic terms of Eq. 1 (kept as the paper's reading).
 
-``theta_s`` is the shaft angle (``ws t`` at constant speed), measured from the
-y axis. Under a speed ramp both models add the tangential term
-``-m eps dws/dt [cos theta_s, -sin theta_s]`` of the mass-centre acceleration
-(it vanishes at constant speed, the paper's case).
+``theta_s`` is the shaft angle (``ws t`` at constant speed); the mass centre lies
+on +y at ``theta_s = 0``. The shaft spins in the +z sense, from +x towards +y
+(the cage of :mod:`rebdyn.bearings.kernels`, ``G`` above and every
+``[[supports]]`` unbalance plane, :class:`rebdyn.supports.UnbalancePlane` at
+angle 90 deg), so ``paper`` and ``classical`` whirl forward. Under a speed ramp
+the models add the tangential term of the mass-centre acceleration,
+``m eps dws/dt [cos theta_s, sin theta_s]`` (``[-cos, sin]`` as printed; zero at
+constant speed, the paper's case).
 """
 
 from __future__ import annotations
@@ -35,6 +42,8 @@ __all__ = [
     "UNB_NONE",
     "UNB_PAPER",
     "UNB_CLASSICAL",
+    "UNB_PAPER_PRINTED",
+    "dynamic_eccentricity",
     "unbalance_force",
     "Disk",
     "ShaftRotor",
@@ -44,8 +53,15 @@ __all__ = [
 UNB_NONE = 0
 UNB_PAPER = 1
 UNB_CLASSICAL = 2
+UNB_PAPER_PRINTED = 3
 #: Unbalance model names and their compiled selectors.
-UNBALANCE_MODELS = {"none": UNB_NONE, "paper": UNB_PAPER, "classical": UNB_CLASSICAL}
+UNBALANCE_MODELS = {"none": UNB_NONE, "paper": UNB_PAPER, "classical": UNB_CLASSICAL,
+                    "paper-as-printed": UNB_PAPER_PRINTED}
+
+
+def dynamic_eccentricity(selector: int) -> bool:
+    """Whether an unbalance model holds Eq. 2's ``m ws^2 u`` (a negative stiffness)."""
+    return selector in (UNB_PAPER, UNB_PAPER_PRINTED)
 
 STEEL_DENSITY = 7850.0  # kg/m^3, the density of the NU306 ECJ catalogue entry
 
@@ -122,9 +138,11 @@ class Unbalance:
 
     Attributes
     ----------
-    model : {"paper", "classical", "none"}
-        ``paper``: dynamic eccentricity, Eqs. 2-4; ``classical``: rotating
-        force ``m eps ws^2``; ``none``: no unbalance force.
+    model : {"paper", "classical", "paper-as-printed", "none"}
+        ``paper``: dynamic eccentricity, Eqs. 2-4, turning with the shaft;
+        ``classical``: rotating force ``m eps ws^2``, turning with the shaft;
+        ``paper-as-printed``: Eqs. 2-4 with the printed signs (turning against
+        the shaft); ``none``: no unbalance force (module doc).
     eccentricity : float
         Static eccentricity eps of the mass centre, m.
     """
@@ -149,19 +167,24 @@ class Unbalance:
 
 @njit(cache=True, inline="always")
 def unbalance_force(kind, m, eps, ws, wdot, s, c, ux, uy):
-    """Unbalance force (Fe_x, Fe_y), N: Eqs. 2-4 (``kind`` 1) or classical (2).
+    """Unbalance force (Fe_x, Fe_y), N (module doc): ``kind`` 1 (``paper``, Eqs. 2-4),
+    2 (``classical``) or 3 (``paper-as-printed``).
 
-    ``s, c`` are the sine and cosine of the shaft angle (from the y axis),
-    ``ws`` the shaft speed and ``wdot`` its rate; ``(ux, uy)`` the rotor
-    displacement (used by Eq. 2 only).
+    ``s, c`` are the sine and cosine of the shaft angle (the mass centre on +y at
+    0), ``ws`` the shaft speed and ``wdot`` its rate; ``(ux, uy)`` the rotor
+    displacement (used by Eq. 2 only). The mass centre ``eps [-s, c]`` turns with
+    the shaft (from +x towards +y); as printed, ``eps [s, c]`` turns against it.
+    Fe is minus the mass times the acceleration of the mass centre.
     """
     if kind == UNB_NONE:
         return 0.0, 0.0
     w2 = ws * ws
-    fx = m * eps * (w2 * s - wdot * c)
+    fx = m * eps * (wdot * c - w2 * s)
     fy = m * eps * (w2 * c + wdot * s)
-    if kind == UNB_PAPER:
-        # Eq. 2 with Eqs. 3-4: Fe = m ws^2 e [sin g, cos g] = m ws^2 (u + eps [sin, cos])
+    if kind == UNB_PAPER_PRINTED:
+        fx = -fx
+    if kind == UNB_PAPER or kind == UNB_PAPER_PRINTED:
+        # Eq. 2 with Eqs. 3-4: Fe = m ws^2 e [sin g, cos g] = m ws^2 (u + eps [-+sin, cos])
         fx += m * w2 * ux
         fy += m * w2 * uy
     return fx, fy

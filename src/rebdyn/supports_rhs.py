@@ -80,6 +80,10 @@ def pack_dynamics(system: SupportedRotor, *, speed=(0.0, 0.0, 0.0), theta0: floa
     if unbalance not in UNBALANCE_MODELS:
         raise InputError(f"unbalance model {unbalance!r} is unknown: use one of "
                          f"{', '.join(UNBALANCE_MODELS)}")
+    if unbalance == "paper-as-printed":
+        raise InputError("unbalance model 'paper-as-printed' is invalid with [[supports]]: "
+                         "it is the single-bearing reading of Eqs. 2-4 turning against the "
+                         "shaft; unbalance planes turn with the shaft (use paper or classical)")
     layout = Layout(system)
     pk = pack_supports(system)
     n = layout.n

@@ -31,7 +31,7 @@ from .bearings.quasi_static import deflection_scale, static_equilibrium
 from .bearings.stiffness import cycle_average
 from .errors import InputError
 from .forces import FM_AFFINE, FM_TV, WZ_HISTORY, force_model
-from .rotor import UNB_PAPER, Rotor, Unbalance
+from .rotor import Rotor, Unbalance, dynamic_eccentricity
 from .units import to_si
 
 __all__ = ["Speed", "System", "Packed", "build_system", "pack", "frequency_bound", "dof_count"]
@@ -436,7 +436,7 @@ def frequency_bound(system: System, ndof: int) -> float:
     m = system.rotor.mass
     eps = system.unbalance.eccentricity
     W = system.loads
-    if system.unbalance.model == "paper":
+    if dynamic_eccentricity(system.unbalance.selector):
         fe = m * ws**2 * (np.linalg.norm(system.u_static[:2]) + eps)
     elif system.unbalance.model == "classical":
         fe = m * eps * ws**2
@@ -454,7 +454,7 @@ def frequency_bound(system: System, ndof: int) -> float:
     best = 0.0
     for K in _stiffness_samples(system, W_heavy):
         K = np.array(K, dtype=float)
-        if system.unbalance.selector == UNB_PAPER:
+        if dynamic_eccentricity(system.unbalance.selector):
             K[0, 0] -= m * ws**2
             K[1, 1] -= m * ws**2
         K = K[:ndof, :ndof]

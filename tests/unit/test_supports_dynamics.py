@@ -258,3 +258,65 @@ def test_planar_refuses_an_unbalance_plane_off_the_centre():
     with pytest.raises(InputError, match="unbalance plane at z = 0.05 m") as e:
         SupportedRotor(ROTOR, sup, unbalance=(UnbalancePlane(0.05, 1e-4),), dofs="planar")
     assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("model", ["paper", "classical"])
+def test_single_bearing_unbalance_is_a_plane_at_90_degrees(nu306_model, model):
+    """The single-bearing unbalance (mass centre on +y at shaft angle 0) turns with the
+    shaft like an unbalance plane of amount m eps at angle 90 deg: one roller bearing
+    at z = 0, 5 DOFs with the gyroscopic terms, a speed ramp and theta0 != 0, the same
+    accelerations to round-off (issue 28, item 3: it turned y -> x before)."""
+    from rebdyn.system import Speed
+
+    W = np.array([100.0, -3000.0, 0.0, 0.0, 0.0])
+    speed, eps = (800.0, 1300.0, 0.05), 2e-5
+    one = build_system(ROTOR, nu306_model, W, Speed(*speed), unbalance=Unbalance(model, eps),
+                       alpha=3.0, beta=2e-5, phi0=0.7)
+    packed, _ = pack(one, 5, np.zeros(5), np.zeros(5), theta0=0.3)
+    sup = SupportedRotor(ROTOR, [Support("b", 0.0, nu306_model, cage_angle=0.7)],
+                         Loads(force=tuple(W[:3])), dofs="lateral", alpha=3.0, beta=2e-5,
+                         unbalance=(UnbalancePlane(0.0, ROTOR.mass * eps, math.pi / 2),))
+    par = sr.pack_dynamics(sup, speed=speed, theta0=0.3, unbalance=model,
+                           kbar=[np.diag(one.kbar)])
+    idx = list(sup.rotor_dofs)
+    rng = np.random.default_rng(5)
+    for t in rng.uniform(0, 0.08, 12):
+        x5 = np.concatenate([rng.normal(0, 3e-5, 2), [0.0], rng.normal(0, 2e-4, 2),
+                             rng.normal(0, 1e-2, 2), [0.0], rng.normal(0, 1e-1, 2)])
+        da = np.zeros(10)
+        eqn.rhs(t, x5, da, *packed.args, *eqn.scratch(nu306_model.elements))
+        ds, work = evaluate(par, np.concatenate([x5[idx], x5[5:][idx]]), t)
+        ref = da[5:][idx]
+        np.testing.assert_allclose(ds[4:], ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+
+
+def test_single_bearing_and_supports_unbalance_whirl_forward_with_the_closed_form():
+    """A rigid rotor on a linear spring k (damping alpha m), planar, unbalance m eps at
+    500 rad/s: the single-bearing run (classical unbalance, linear force model) and the
+    [[supports]] run of the same rotor (one linear support, a plane at 90 deg) both settle
+    on the closed form ux + i uy = X e^{i w t}, X = i m eps w^2 / (k - m w^2 + i w c):
+    a forward whirl (x -> y) of the same amplitude and phase (issue 28, item 3)."""
+    from rebdyn.forces import LinearStiffness
+    from rebdyn.integrate import RK4, SaveAt
+    from rebdyn.simulation import simulate
+    from rebdyn.system import Speed
+
+    m, k, alpha, eps, w = 5.0, 2e6, 200.0, 1e-5, 500.0
+    rotor = Rotor(m, 0.05, 0.01)
+    X = 1j * m * eps * w * w / (k - m * w * w + 1j * w * alpha * m)
+    one = build_system(rotor, build_model(catalogue.get("NU306 ECJ")), np.zeros(5),
+                       Speed(w, w, 0.0), force=LinearStiffness([k, k, k, 1e4, 1e4]),
+                       unbalance=Unbalance("classical", eps), alpha=alpha)
+    single = simulate(one, 0.6, RK4(400), SaveAt(transient=0.5), dofs="planar")
+    sup = SupportedRotor(rotor, [Support("A", 0.0, LinearBearing(np.diag([k, k])))],
+                         unbalance=(UnbalancePlane(0.0, m * eps, math.pi / 2),), dofs="planar",
+                         alpha=alpha)
+    multi = simulate_supported(sup, 0.6, speed=(w, w, 0.0), steps_per_revolution=400,
+                               transient=0.5)
+    for ds in (single, multi):
+        t = ds.time.values
+        z = ds.u.sel(dof="ux").values + 1j * ds.u.sel(dof="uy").values
+        basis = np.stack([np.exp(1j * w * t), np.exp(-1j * w * t)], axis=1)
+        (fwd, bwd), *_ = np.linalg.lstsq(basis, z, rcond=None)
+        assert abs(fwd - X) <= 1e-6 * abs(X), (fwd, X)
+        assert abs(bwd) <= 1e-6 * abs(X)

@@ -190,7 +190,7 @@ class UnbalanceSection(_Section):
     section: ClassVar[str] = "unbalance"
     quantities: ClassVar[dict[str, str]] = {"eccentricity": "length"}
     non_negative: ClassVar[tuple[str, ...]] = ("eccentricity",)
-    model: Literal["paper", "classical", "none"] = "paper"
+    model: Literal["paper", "classical", "paper-as-printed", "none"] = "paper"
     eccentricity: Num = 0.0
 
 

@@ -31,7 +31,7 @@ from ..bearings.kernels import bearing_eval
 from ..errors import InputError
 from ..forces import FM_AFFINE, FM_RESTORING
 from ..forces._tables import periodic_weights
-from ..rotor import UNB_NONE, UNB_PAPER
+from ..rotor import UNB_NONE, UNB_PAPER, UNB_PAPER_PRINTED
 from ..system import dof_count, pack
 from .field import Field
 
@@ -75,7 +75,7 @@ def _rotor_j(t, x, p, J):
         for j in range(n):
             J[n + i, j] = -Kb[i, j] / m
         J[n + i, n + i] = -sf[eq.SF_C + i] / m
-    if si[eq.SI_UNB] == UNB_PAPER:
+    if si[eq.SI_UNB] == UNB_PAPER or si[eq.SI_UNB] == UNB_PAPER_PRINTED:
         ke = sf[eq.SF_MASS] * ws * ws
         J[n, 0] += ke / sf[eq.SF_M]
         J[n + 1, 1] += ke / sf[eq.SF_M + 1]
