@@ -184,8 +184,9 @@ class Equilibrium:
     rotor : ndarray (5,)
         Rotor displacement at the centre of mass (0 outside the DOF set).
     displacements, reactions : ndarray (supports, 5)
-        Bearing displacement ``d_s`` and reaction ``Wb_s(d_s)`` of each support
-        (on the shaft, at the support: forces and moments).
+        Bearing displacement ``d_s`` and bearing force ``Wb_s(d_s)`` of each support
+        (forces and moments of the shaft on the bearing at the support, the load it
+        carries; the shaft feels ``-Wb_s``).
     housings : ndarray (supports, 2)
         Housing displacement (0 without a housing).
     tangent : ndarray (n, n)

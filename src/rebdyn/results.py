@@ -17,7 +17,7 @@ _MIXED = {
     "v": ("m/s (ux, uy, uz); rad/s (theta_x, theta_y)", "rotor velocity"),
     "Fb": (
         "N (ux, uy, uz); N m (theta_x, theta_y)",
-        "bearing force on the rotor, left-hand side of Eq. 1",
+        "bearing force Fb: force on the bearing (the rotor feels -Fb), Eq. 1",
     ),
     "Fe": ("N (ux, uy, uz); N m (theta_x, theta_y)", "unbalance force, Eqs. 2-4 or classical"),
 }

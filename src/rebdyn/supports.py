@@ -186,9 +186,9 @@ class UnbalancePlane:
     shaft speed ``w`` and shaft angle ``theta`` its force is
     ``amount w^2 [cos(theta + angle), sin(theta + angle)]`` (the classical
     model), a forward-rotating force. Two planes of opposite angle at different
-    ``z`` make a couple unbalance, which excites the conical modes. (The
-    single-bearing :func:`rebdyn.rotor.unbalance_force` measures its shaft angle
-    from +y towards +x, the other sense: ``docs/supports.md``.)
+    ``z`` make a couple unbalance, which excites the conical modes. The single-bearing
+    :func:`rebdyn.rotor.unbalance_force` turns the same way: eccentricity ``eps`` is a
+    plane of amount ``m eps`` at angle ``pi / 2`` (``docs/supports.md``).
     """
 
     z: float

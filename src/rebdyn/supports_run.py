@@ -6,8 +6,8 @@ static equilibrium of all supports with the compiled core's RK4 loop
 (:func:`rebdyn.integrate.rk4.rk4_entry`, Eqs. 22-23; no Python call per
 step), and returns an
 :class:`xarray.Dataset` with the rotor's ``u(time, dof)`` and ``v``, the
-shaft speed, and per support ``Fb(time, support, bdof)`` (the bearing's
-reaction on the shaft), ``d(time, support, bdof)`` (its displacement
+shaft speed, and per support ``Fb(time, support, bdof)`` (the force on the
+bearing, the load it carries; the shaft feels ``-Fb``: ``docs/bearing-model.md``), ``d(time, support, bdof)`` (its displacement
 ``T(z) u - E h``) and ``h(time, support, hdof)`` (housing motion, 0 without
 a housing), with a ``support`` coordinate holding the names.
 """
@@ -140,7 +140,8 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
             "Fe": (("time", "dof"), out_Fe, {"units": "N or N m",
                                              "long_name": "unbalance force at the centre of mass"}),
             "Fb": (("time", "support", "bdof"), out_F,
-                   {"units": "N or N m", "long_name": "bearing reaction on the shaft"}),
+                   {"units": "N or N m",
+                    "long_name": "bearing force Fb: force on the bearing (the rotor feels -Fb)"}),
             "d": (("time", "support", "bdof"), d,
                   {"units": "m or rad", "long_name": "bearing displacement T(z) u - E h"}),
             "h": (("time", "support", "hdof"), h,

@@ -245,7 +245,8 @@ def test_cli_modes_on_the_builtin_flexible_case(tmp_path, capsys):
     assert set(out) == {"static", "speeds", "modes", "critical_speeds"}
     sup = out["static"]["supports"]
     assert [s["node"] for s in sup] == [1, 7]
-    assert sum(s["reaction"][1] for s in sup) < 0  # the bearings hold the rotor up
+    # the force on the bearings is the weight, along -y (they push the rotor up)
+    assert sum(s["bearing_force"][1] for s in sup) < 0
     assert len(out["speeds"]) == 25
     m0 = [m for m in out["modes"] if m["speed"] == 0.0]
     assert set(m0[0]) == {"speed", "frequency", "damping_ratio", "whirl", "kind"}

@@ -49,8 +49,8 @@ def test_json_static_lever_rule_and_translational_mode(tmp_path, capsys):
     RB = -1000.0 * (0 - a) / (b - a)
     sup = d["static"]["supports"]
     assert [s["name"] for s in sup] == ["A", "B"] and sup[1]["z"] == pytest.approx(0.2)
-    assert sup[1]["reaction"][1] == pytest.approx(RB, rel=1e-9)
-    assert sup[0]["reaction"][1] == pytest.approx(-1000.0 - RB, rel=1e-9)
+    assert sup[1]["bearing_force"][1] == pytest.approx(RB, rel=1e-9)
+    assert sup[0]["bearing_force"][1] == pytest.approx(-1000.0 - RB, rel=1e-9)
     assert sup[1]["displacement"][1] == pytest.approx(RB / 1e7, rel=1e-9)
     assert d["speeds"] == pytest.approx(np.linspace(0, 6000, 4) * math.pi / 30)
     assert set(d["modes"][0]) == {"speed", "frequency", "damping_ratio", "whirl", "kind"}
@@ -141,7 +141,7 @@ def test_the_case_file_of_the_docs_runs(tmp_path, capsys):
     p = tmp_path / "doc.toml"
     p.write_text(block)
     d = run_json(capsys, str(p), "--speeds", "0:20000:5")
-    fy = sum(s["reaction"][1] for s in d["static"]["supports"])
+    fy = sum(s["bearing_force"][1] for s in d["static"]["supports"])
     assert fy == pytest.approx(-1000.0 - 200.0 - 10.0 * 9.80665, rel=1e-9)
     kinds = {m["kind"] for m in d["modes"]}
     assert {"translational", "conical", "housing"} <= kinds

@@ -106,7 +106,7 @@ class LinearBearing:
         return u
 
     def reaction(self, u, phi: float = 0.0) -> np.ndarray:
-        """Reaction ``W = K u`` of the support on the shaft, (5,)."""
+        """Bearing force ``W = K u`` on the support (the shaft feels ``-W``), (5,)."""
         return self.stiffness @ self._u(u)
 
     def jacobian(self, u, phi: float = 0.0) -> np.ndarray:

@@ -73,7 +73,8 @@ class BearingModel:
         return W, K, q, int(n)
 
     def reaction(self, u, phi: float = 0.0) -> np.ndarray:
-        """Reaction Wb(u, phi) of the bearing on the shaft, N and N m (5,)."""
+        """Bearing force Wb(u, phi): the force of the shaft on the bearing (the load it
+        carries, ``Wb = W`` at equilibrium; the shaft feels ``-Wb``), N and N m (5,)."""
         return self._eval(u, phi, False)[0]
 
     def reaction_and_jacobian(self, u, phi: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

@@ -41,7 +41,7 @@ def to_json(system, c, eq) -> dict:
     """The ``--json`` object of ``docs/supports.md`` (SI)."""
     return {
         "static": {"supports": [
-            {"name": s.name, "z": s.z, "reaction": eq.reactions[i].tolist(),
+            {"name": s.name, "z": s.z, "bearing_force": eq.reactions[i].tolist(),
              "displacement": eq.displacements[i].tolist()}
             for i, s in enumerate(system.supports)]},
         "speeds": c.speeds.tolist(),
@@ -102,7 +102,8 @@ def modes_cmd(
     if json_out:
         print_json(to_json(system, c, eq))
         return
-    print(f"static equilibrium ({system.dofs} DOFs, {len(system.supports)} supports):")
+    print(f"static equilibrium ({system.dofs} DOFs, {len(system.supports)} supports), force on "
+          "each bearing (the load it carries; the shaft feels the opposite):")
     for i, s in enumerate(system.supports):
         W = eq.reactions[i]
         print(f"  {s.name:>12s}  z = {s.z * 1e3:8.2f} mm  Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N"

@@ -46,7 +46,8 @@ class FlexLinear:
     kbar : list
         Cycle-averaged 5 x 5 tangent of each support (None for linear ones).
     reactions, displacements : ndarray (supports, 5)
-        Bearing reaction on the shaft and bearing displacement at the equilibrium.
+        Force on each bearing (the load it carries; the shaft feels minus it) and
+        bearing displacement at the equilibrium.
     """
 
     system: FlexibleSystem

@@ -33,7 +33,7 @@ def to_json(system, lin, c) -> dict:
     return {
         "static": {"supports": [
             {"name": s.name, "node": s.node, "z": float(nodes[s.node]),
-             "reaction": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
+             "bearing_force": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
             for i, s in enumerate(system.supports)]},
         "speeds": c.speeds.tolist(),
         "modes": [m.to_dict() for ms in c.modes for m in ms],
@@ -69,7 +69,7 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
         return
     nodes = system.rotor.nodes
     print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, {len(system.supports)} "
-          "supports):")
+          "supports), force on each bearing (the load it carries; the shaft feels the opposite):")
     for i, s in enumerate(system.supports):
         W = lin.reactions[i]
         print(f"  {s.name:>12s}  node {s.node:3d} (z = {nodes[s.node] * 1e3:8.2f} mm)  "

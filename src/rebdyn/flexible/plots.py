@@ -44,8 +44,8 @@ def runup_figure(ds, path, node: str = "disk0"):
         fy = ds.bearing_fy.values[:, k]
         ax[1].fill_between(wc, [fy[g].min() for g in groups], [fy[g].max() for g in groups],
                            alpha=0.4, label=f"{s}: Fy")
-    ax[1].set(xlabel="shaft speed (rad/s)", ylabel="bearing force on the shaft (N)",
-              title="bearing Fy range per revolution")
+    ax[1].set(xlabel="shaft speed (rad/s)", ylabel="force on the bearing, Fy (N)",
+              title="bearing force Fy range per revolution")
     ax[1].legend()
     amp = [np.ptp(x[g]) + np.ptp(y[g]) for g in groups]
     k = int(np.argmax(amp))

@@ -65,7 +65,8 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
     """Integrate Eq. F3 over ``[0, t_end]`` s; ``speed`` (and ``speed_end`` for a run-up) in
     rad/s. Returns a Dataset with ``x``, ``y`` (time, node) at the named nodes (supports,
     disks, probes), ``bearing_fx``, ``bearing_fy`` (time, support: rolling supports, the
-    reaction on the shaft), ``speed`` (time) and the reduced state ``p`` (time, coordinate).
+    force on the bearing; the shaft feels minus it), ``speed`` (time) and the reduced
+    state ``p`` (time, coordinate).
     ``start``: ``"equilibrium"`` (the static equilibrium, at rest) or ``"zero"`` (``p = 0``,
     at rest: the start of ROSS's own integrator, for comparisons)."""
     if not isinstance(system, FlexibleSystem):
