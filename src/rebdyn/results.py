@@ -70,7 +70,8 @@ def to_dataset(raw, packed, attrs: dict) -> xr.Dataset:
     # and merge again (about 1 ms a run, a tenth of a short sweep point)
     variables["phi"] = ("time", phi, {"units": "rad", "long_name": "cage angle"})
     variables["shaft_angle"] = ("time", theta,
-                                {"units": "rad", "long_name": "shaft angle (the unbalance on +y at 0)"})
+                                {"units": "rad",
+                                 "long_name": "shaft angle (the unbalance on +y at 0)"})
     variables["speed"] = ("time", ws, {"units": "rad/s", "long_name": "shaft speed"})
     ds = xr.Dataset(
         variables,

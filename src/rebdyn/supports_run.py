@@ -7,7 +7,8 @@ static equilibrium of all supports with the compiled core's RK4 loop
 step), and returns an
 :class:`xarray.Dataset` with the rotor's ``u(time, dof)`` and ``v``, the
 shaft speed, and per support ``Fb(time, support, bdof)`` (the force on the
-bearing, the load it carries; the shaft feels ``-Fb``: ``docs/bearing-model.md``), ``d(time, support, bdof)`` (its displacement
+bearing, the load it carries; the shaft feels ``-Fb``: ``docs/bearing-model.md``),
+``d(time, support, bdof)`` (its displacement
 ``T(z) u - E h``) and ``h(time, support, hdof)`` (housing motion, 0 without
 a housing), with a ``support`` coordinate holding the names.
 """

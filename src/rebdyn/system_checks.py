@@ -58,7 +58,8 @@ def _physical_cause(system, status: int, dt, omega) -> str:
     if dt is not None and omega and dt * omega > 2.8:
         return (f"the step dt = {dt:.4g} s is above the RK4 stability limit "
                 f"{2.8 / omega:.4g} s (stability check was off)")
-    if system.unbalance.model in ("paper", "paper-as-printed") and m * ws**2 > 0.5 * min(system.kbar[0], system.kbar[1]):
+    dynamic = system.unbalance.model in ("paper", "paper-as-printed")
+    if dynamic and m * ws**2 > 0.5 * min(system.kbar[0], system.kbar[1]):
         return (f"the negative stiffness m ws^2 = {m * ws**2:.4g} N/m of the paper's unbalance "
                 f"is comparable to the bearing stiffness Kbar = {system.kbar[:2].tolist()} N/m")
     if system.force_id == FM_TV and system.force_flag == 0:

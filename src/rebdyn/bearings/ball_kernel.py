@@ -32,7 +32,8 @@ contact angle). The loaded distance, approach, contact angle and load are::
     A_j = |I_j|,  delta_j = A_j - A,  tan a_j = I_a / I_r,  Q_j = Kn max(delta_j, 0)^1.5
 
 and the bearing force, on the bearing (the sense of Eq. 1's left-hand side, so
-that ``W = Fb(u)`` at equilibrium; the shaft feels ``-W``) is ``W = sum_j Q_j (cos a_j g_r + sin a_j g_a)``
+that ``W = Fb(u)`` at equilibrium; the shaft feels ``-W``) is
+``W = sum_j Q_j (cos a_j g_r + sin a_j g_a)``
 with ``g_r = [cos psi, sin psi, 0, 0, 0]``, ``g_a = s [0, 0, 1, Ri sin psi,
 -Ri cos psi]``. Its Jacobian has the load term and the contact-angle term::
 

@@ -11,7 +11,8 @@ signature (packed integer and float parameter arrays, no Python objects):
 - ``phi`` cage angle, rad (element j sits at psi_j = phi + 2 pi j / Z, from +x
   towards +y);
 - ``W``  (5,)  output: the bearing force, the force of the shaft on the bearing
-  (the shaft feels ``-W``), in the sense of the left-hand side of Eq. 1 (``Fb(u) = W`` at static equilibrium), N and N m;
+  (the shaft feels ``-W``), in the sense of the left-hand side of Eq. 1
+  (``Fb(u) = W`` at static equilibrium), N and N m;
 - ``K``  (5, 5) output when ``want_jac``: the alternating stiffness
   ``dW/du`` (Eq. 10);
 - ``q``  (Z,)  output: load on each element's inner contact, N;

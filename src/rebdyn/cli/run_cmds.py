@@ -77,8 +77,9 @@ def run_cmd(
                                      "is required)."),
     model: str = typer.Option(None, help=f"Bearing-force model: {', '.join(MODEL_CHOICES)}."),
     reading: str = typer.Option(None, help="wang-zhu reading: step or equilibrium."),
-    unbalance: str = typer.Option(None, help="Unbalance model: paper, classical, paper-as-printed (Eqs. 2-4 with the printed "
-                                   "signs, turning against the shaft) or none."),
+    unbalance: str = typer.Option(None, help="Unbalance model: paper, classical, "
+                                  "paper-as-printed (Eqs. 2-4 with the printed signs, "
+                                  "turning against the shaft) or none."),
     integrator: str = typer.Option(
         None, help="rk4, adaptive (Dormand-Prince 5(4)), dop853 (compiled DOP853) or scipy."
     ),

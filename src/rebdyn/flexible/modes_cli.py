@@ -33,7 +33,8 @@ def to_json(system, lin, c) -> dict:
     return {
         "static": {"supports": [
             {"name": s.name, "node": s.node, "z": float(nodes[s.node]),
-             "bearing_force": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
+             "bearing_force": lin.reactions[i].tolist(),
+             "displacement": lin.displacements[i].tolist()}
             for i, s in enumerate(system.supports)]},
         "speeds": c.speeds.tolist(),
         "modes": [m.to_dict() for ms in c.modes for m in ms],
