@@ -110,22 +110,25 @@ def test_a_force_kernel_from_outside_the_package_is_never_run_from_the_disk_cach
 
 
 # --- the paper case, pinned -------------------------------------------------------------
-# Values printed by main at commit 2299ef0 (hand-written entries, before the compiled
-# core): simulate(paper_case(force=F), 0.01, SOLVER, SaveAt(every=64)), last saved
-# row: (rows, ux, uy, Fb_y, accepted steps). DOPRI5's since the classical step control
-# (docs/dynamics.md, "DOPRI5's step control"): the loop before it updated ``facold``
-# before the PI factor used it; the change moved ux, uy, Fb_y by 6.9e-7, -2.5e-7, -1.4e-6
-# relative (3.2e-12 and 9.6e-12 m, inside rtol 1e-8; from DOP853's values below 3.2e-12 /
-# 3.6e-12 m, before 1.2e-14 / 6.0e-12 m) and the accepted steps 1034 -> 981.
+# simulate(paper_case(force=F), 0.01, SOLVER, SaveAt(every=64)), last saved row: (rows, ux,
+# uy, Fb_y, accepted steps). First pinned to main at commit 2299ef0 (hand-written entries,
+# before the compiled core); DOPRI5's since the classical step control (docs/dynamics.md,
+# "DOPRI5's step control"). Re-pinned for issue 28, item 3 (docs/dynamics.md, "The sense of
+# rotation"): the paper unbalance's mass centre now turns with the shaft, eps [-sin, cos]
+# instead of the printed eps [sin, cos], so the x force changes sign and the 0.01 s
+# transient (1.8 revolutions) differs: RK4 restoring ux -4.622e-6 -> -2.340e-6 m, uy
+# 3.8715e-5 -> 3.7830e-5 m, Fb_y 2842.8 -> 2441.4 N; RK4 wang-zhu step ux -1.441e-6 ->
+# -7.63e-7 m, Fb_y 3059.8 -> 3038.0 N; the adaptive ones alike, accepted steps 981 -> 1025
+# (DOPRI5) and 331 -> 343 (DOP853). Printed by this branch, the loops otherwise unchanged.
 PINNED = {
-    "rk4_restoring": ("restoring", RK4(), 8, -4.62176531972432e-06, 3.8715128755416774e-05,
-                      2842.822470745852, 470),
-    "rk4_wz_step": ("wang-zhu", RK4(), 8, -1.4406316077460715e-06, 3.944021728099948e-05,
-                    3059.7834345526226, 470),
-    "dopri5_restoring": ("restoring", Adaptive(), 8, -4.622756002332711e-06,
-                         3.8712004669748364e-05, 2841.5420127473817, 981),
-    "dop853_restoring": ("restoring", Adaptive(method="dop853"), 8, -4.622752817997919e-06,
-                         3.87120082395628e-05, 2841.5434417472807, 331),
+    "rk4_restoring": ("restoring", RK4(), 8, -2.340403405435502e-06, 3.782987687081984e-05,
+                      2441.4222012200216, 470),
+    "rk4_wz_step": ("wang-zhu", RK4(), 8, -7.629656590071802e-07, 3.941244239148812e-05,
+                    3037.9900214900363, 470),
+    "dopri5_restoring": ("restoring", Adaptive(), 8, -2.3439081006689623e-06,
+                         3.782546014902136e-05, 2439.668444076711, 1025),
+    "dop853_restoring": ("restoring", Adaptive(method="dop853"), 8, -2.34390613456152e-06,
+                         3.7825456870754876e-05, 2439.6670726178977, 343),
 }
 
 
