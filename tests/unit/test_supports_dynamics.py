@@ -320,3 +320,14 @@ def test_single_bearing_and_supports_unbalance_whirl_forward_with_the_closed_for
         (fwd, bwd), *_ = np.linalg.lstsq(basis, z, rcond=None)
         assert abs(fwd - X) <= 1e-6 * abs(X), (fwd, X)
         assert abs(bwd) <= 1e-6 * abs(X)
+
+
+def test_supports_refuse_the_printed_unbalance_sense():
+    """``paper-as-printed`` turns against the shaft: a single-bearing reading only."""
+    from rebdyn.errors import InputError
+
+    sup = SupportedRotor(ROTOR, [Support("A", 0.0, LinearBearing(np.diag([1e7, 1e7])))],
+                         unbalance=(UnbalancePlane(0.0, 1e-4),), dofs="planar")
+    with pytest.raises(InputError, match="paper-as-printed.*turning against") as e:
+        sr.pack_dynamics(sup, unbalance="paper-as-printed")
+    assert "\n" not in str(e.value)
