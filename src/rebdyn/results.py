@@ -17,7 +17,7 @@ _MIXED = {
     "v": ("m/s (ux, uy, uz); rad/s (theta_x, theta_y)", "rotor velocity"),
     "Fb": (
         "N (ux, uy, uz); N m (theta_x, theta_y)",
-        "bearing force on the rotor, left-hand side of Eq. 1",
+        "bearing force Fb: force on the bearing (the rotor feels -Fb), Eq. 1",
     ),
     "Fe": ("N (ux, uy, uz); N m (theta_x, theta_y)", "unbalance force, Eqs. 2-4 or classical"),
 }
@@ -70,7 +70,8 @@ def to_dataset(raw, packed, attrs: dict) -> xr.Dataset:
     # and merge again (about 1 ms a run, a tenth of a short sweep point)
     variables["phi"] = ("time", phi, {"units": "rad", "long_name": "cage angle"})
     variables["shaft_angle"] = ("time", theta,
-                                {"units": "rad", "long_name": "shaft angle from the y axis"})
+                                {"units": "rad",
+                                 "long_name": "shaft angle (the unbalance on +y at 0)"})
     variables["speed"] = ("time", ws, {"units": "rad/s", "long_name": "shaft speed"})
     ds = xr.Dataset(
         variables,

@@ -30,7 +30,8 @@ def summary(system, speed: float, cycle_points: int = DEFAULT_POINTS) -> dict:
                      "error": a.frequency / b.frequency - 1.0, **a.to_dict()})
     nodes = system.rotor.nodes
     reac = [{"name": s.name, "node": s.node, "z": float(nodes[s.node]),
-             "reaction": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
+             "bearing_force": lin.reactions[i].tolist(),
+             "displacement": lin.displacements[i].tolist()}
             for i, s in enumerate(system.supports)]
     return {"nodes": nodes.tolist(), "mass": system.rotor.mass,
             "cutoff": system.red.cutoff, "retained_modes": len(system.red.modal_frequencies),

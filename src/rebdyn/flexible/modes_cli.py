@@ -33,7 +33,7 @@ def critical_line(x: dict) -> str:
 
 def static_line(s: dict) -> str:
     """One support of a flexible rotor at its static equilibrium (the ``to_json`` entry)."""
-    W, u = s["reaction"], s["displacement"]
+    W, u = s["bearing_force"], s["displacement"]
     return (f"  {s['name']:>12s}  node {s['node']:3d} (z = {s['z'] * 1e3:8.2f} mm)  "
             f"Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N  ux = {u[0] * 1e6:8.3f} um  "
             f"uy = {u[1] * 1e6:8.3f} um")
@@ -65,7 +65,8 @@ def to_json(system, lin, c) -> dict:
         "linearisation": {"kind": "cycle-averaged tangent", "cycle_points": lin.cycle_points},
         "static": {"supports": [
             {"name": s.name, "node": s.node, "z": float(nodes[s.node]),
-             "reaction": lin.reactions[i].tolist(), "displacement": lin.displacements[i].tolist()}
+             "bearing_force": lin.reactions[i].tolist(),
+             "displacement": lin.displacements[i].tolist()}
             for i, s in enumerate(system.supports)]},
         "speeds": c.speeds.tolist(),
         "modes": [m.to_dict() for ms in c.modes for m in ms],
@@ -106,7 +107,7 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
     nodes = system.rotor.nodes
     print(LINEARISATION.format(points=lin.cycle_points))
     print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, {len(system.supports)} "
-          "supports):")
+          "supports), force on each bearing (the load it carries; the shaft feels the opposite):")
     for sup in to_json(system, lin, c)["static"]["supports"]:
         print(static_line(sup))
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
