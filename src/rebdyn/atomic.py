@@ -162,12 +162,15 @@ def write_or_keep(write: Callable[[Path], object], path: str | os.PathLike, flag
         why = str(exc)
     except OSError as exc:
         why = f"could not write '{path}': {_why(exc)}"
+    except Exception as exc:  # noqa: BLE001 - the NetCDF library's refusals, after a run
+        detail = (str(exc).splitlines() or [type(exc).__name__])[0]
+        why = f"could not write '{path}': {detail}"
     name = f"rebdyn-unsaved-{time.strftime('%Y%m%dT%H%M%S')}-{Path(path).name[-80:] or 'out'}"
     for folder in (Path.cwd(), Path(tempfile.gettempdir())):
         kept = folder / name
         try:
             write(kept)
-        except OSError:
+        except Exception:  # noqa: BLE001 - try the next folder, then say so in one line
             continue
         raise OutputError(f"{flag}: {why}; the results were kept in '{kept}'")
     raise OutputError(f"{flag}: {why}; the results could not be kept anywhere else either")

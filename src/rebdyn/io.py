@@ -11,7 +11,7 @@ import xarray as xr
 from .atomic import atomic_path
 from .errors import InputError
 
-__all__ = ["save_dataset", "load_dataset"]
+__all__ = ["save_dataset", "load_dataset", "support_record"]
 
 
 def _write_locks(ds: xr.Dataset):
@@ -56,3 +56,22 @@ def load_dataset(path) -> xr.Dataset:
         detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"result file '{path}' is not a readable NetCDF file ({detail})") \
             from None
+
+
+def support_record(ds: xr.Dataset, key: str, support: str):
+    """A support's ``key`` (``bearing_designation``, ``contact_angle``) in a
+    ``[[supports]]`` result: the coordinate along ``support`` (results of today), else
+    the attribute ``bearing_<support>`` / ``contact_angle_<support>`` of older results;
+    None when it records none (an empty designation, a NaN angle)."""
+    import math
+
+    if key in ds.coords and "support" in ds[key].dims:
+        names = [str(n) for n in ds["support"].values]
+        if support in names:
+            v = ds[key].values[names.index(support)]
+            v = v.item() if hasattr(v, "item") else v
+            if isinstance(v, float) and math.isnan(v):
+                return None
+            return v if v != "" else None
+    old = {"bearing_designation": "bearing", "contact_angle": "contact_angle"}[key]
+    return ds.attrs.get(f"{old}_{support}")

@@ -156,13 +156,16 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
                "integration_seconds": elapsed, "compile_seconds": compile_seconds,
                "unbalance_model": unbalance},
     )
-    for s in system.supports:
-        name = getattr(getattr(s.bearing, "bearing", None), "designation", None)
-        if name:
-            ds.attrs[f"bearing_{s.name}"] = str(name)
-        alpha = getattr(getattr(s.bearing, "bearing", None), "contact_angle", None)
-        if isinstance(alpha, float):  # the angle of its cage ratio, for the diagnostics
-            ds.attrs[f"contact_angle_{s.name}"] = alpha
+    # each support's designation and contact angle (that of its cage ratio, for the
+    # diagnostics) as data along `support`, never in attribute names: any support name
+    # the case accepts ("drive/end", unicode, 200 characters) is a NetCDF value
+    # (rebdyn.io.support_record reads them)
+    ds = ds.assign_coords(
+        bearing_designation=("support", [str(getattr(getattr(s.bearing, "bearing", None),
+                                                     "designation", None) or "")
+                                         for s in system.supports]),
+        contact_angle=("support", [_contact_angle(s) for s in system.supports],
+                       {"units": "rad", "long_name": "contact angle of the cage ratio"}))
     if sampling_rate is not None:
         # RK4 saves the bearing forces of its first stage, at the saved state itself
         ta, acc, snr_db = measured_acceleration(out_t, out_x, par, k_meas, snr, noise_seed,
@@ -207,3 +210,8 @@ def _speed_at(t: np.ndarray, speed) -> np.ndarray:
     if T <= 0 or ws0 == ws1:
         return np.full_like(t, ws1)
     return np.where(t < T, ws0 + (ws1 - ws0) * t / T, ws1)
+
+
+def _contact_angle(s) -> float:
+    alpha = getattr(getattr(s.bearing, "bearing", None), "contact_angle", None)
+    return float(alpha) if isinstance(alpha, float) else float("nan")

@@ -47,4 +47,6 @@ def test_supports_run_records_the_contact_angle_diagnose_uses():
         opts.pop(key, None)
     ds = simulate_supported(system, opts.pop("duration"), **opts)
     b = catalogue.get("6205")
-    assert ds.attrs["contact_angle_drive-end"] == b.contact_angle
+    from rebdyn.io import support_record
+
+    assert support_record(ds, "contact_angle", "drive-end") == b.contact_angle

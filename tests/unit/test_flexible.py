@@ -234,7 +234,7 @@ def test_case_with_a_missing_node_is_one_line_exit_2(tmp_path, capsys):
     from rebdyn.cli import main
 
     case = tmp_path / "c.toml"
-    case.write_text('[rotor]\nsegments = [[0.6, 0.05]]\nelements = 3\n[reduction]\n'
+    case.write_text('[rotor]\nsegments = [["600 mm", "50 mm"]]\nelements = 3\n[reduction]\n'
                     'cutoff = "5000 rad/s"\n[[supports]]\nname = "A"\nnode = 0\n'
                     'linear = {kxx = 1e7, kyy = 1e7}\n[[supports]]\nname = "B"\nnode = 9\n'
                     'linear = {kxx = 1e7, kyy = 1e7}\n')

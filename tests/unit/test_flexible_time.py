@@ -289,7 +289,7 @@ def test_housing_in_a_case_file(tmp_path):
     from rebdyn.flexible.case import build_flexible_system, read_flexible_case
 
     case = tmp_path / "c.toml"
-    case.write_text('[rotor]\nsegments = [[0.6, 0.05]]\nelements = 3\n[reduction]\n'
+    case.write_text('[rotor]\nsegments = [["600 mm", "50 mm"]]\nelements = 3\n[reduction]\n'
                     'cutoff = "5000 rad/s"\n[[supports]]\nname = "A"\nnode = 0\n'
                     'linear = {kxx = 1e7, kyy = 1e7}\n'
                     'housing = {mass = "3 kg", kxx = "2e7 N/m", kyy = 3e7, cxx = 10}\n'

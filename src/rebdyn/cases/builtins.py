@@ -14,7 +14,8 @@ from typing import Any
 
 from ..errors import InputError
 
-__all__ = ["builtin_names", "builtin_text", "builtin_data"]
+__all__ = ["builtin_names", "builtin_text", "builtin_data", "all_builtin_names",
+           "all_builtin_text", "case_kind", "KIND_TEXT"]
 
 
 def _builtin_files() -> dict[str, Any]:
@@ -22,18 +23,73 @@ def _builtin_files() -> dict[str, Any]:
     return {p.name[:-5]: p for p in folder.iterdir() if p.name.endswith(".toml")}
 
 
+def _all_files() -> dict[str, Any]:
+    """Every built-in case file of every kind: single-bearing (``cases/data``),
+    ``[[supports]]`` (``cases/data/supports``) and flexible (``flexible/data``)."""
+    out = {}
+    for folder in (resources.files(__package__) / "data" / "supports",
+                   resources.files("rebdyn") / "flexible" / "data"):
+        out.update({p.name[:-5]: p for p in folder.iterdir() if p.name.endswith(".toml")})
+    out.update(_builtin_files())
+    return out
+
+
 def builtin_names() -> list[str]:
-    """Names of the built-in cases."""
+    """Names of the built-in single-bearing cases."""
     return sorted(_builtin_files())
 
 
+def all_builtin_names() -> list[str]:
+    """Names of the built-in cases of every kind (``rebdyn case list``)."""
+    return sorted(_all_files())
+
+
+def all_builtin_text(name: str) -> str:
+    """The TOML text of a built-in case of any kind (``rebdyn case show``)."""
+    files = _all_files()
+    if name not in files:
+        raise InputError(f"case '{name}' is not built in: known cases are "
+                         f"{', '.join(all_builtin_names())} (rebdyn case list)")
+    return files[name].read_text(encoding="utf-8")
+
+
 def builtin_text(name: str) -> str:
-    """The TOML text of a built-in case."""
+    """The TOML text of a built-in single-bearing case."""
     files = _builtin_files()
     if name not in files:
-        known = ", ".join(builtin_names())
-        raise InputError(f"case '{name}' is not built in: known cases are {known}")
+        all_builtin_text(name)  # one line naming every built-in case when it is none
+        raise InputError(f"case '{name}' is a {KIND_TEXT[case_kind(builtin_data_any(name))]}: "
+                         "this reads single-bearing cases ([bearing]) only")
     return files[name].read_text(encoding="utf-8")
+
+
+def builtin_data_any(name: str) -> dict[str, Any]:
+    return tomllib.loads(all_builtin_text(name))
+
+
+#: the kinds of case file, as a message names them
+KIND_TEXT = {"single": "single-bearing case ([bearing])",
+             "supports": "[[supports]] case (a rigid rotor on several supports)",
+             "flexible": "flexible-rotor case ([rotor] segments or ross)"}
+
+
+def case_kind(data: dict) -> str:
+    """``single``, ``supports`` or ``flexible``: the kind of a case mapping."""
+    rotor = data.get("rotor")
+    if isinstance(rotor, dict) and ("ross" in rotor or "segments" in rotor):
+        return "flexible"
+    return "supports" if "supports" in data else "single"
+
+
+def single_bearing_only(data: dict, where: str) -> None:
+    """One line when the case mapping is not a single-bearing case: the commands that
+    read single-bearing cases only (sweep, continue, ...) say so and name the kind."""
+    kind = case_kind(data)
+    if kind != "single":
+        takes = ("rebdyn run, case check, modes and study" if kind == "supports"
+                 else "rebdyn flexible, run, case check and modes")
+        raise InputError(f"{where} is a {KIND_TEXT[kind]}: this command takes single-bearing "
+                         f"cases ([bearing]) only today; {takes} take this kind")
 
 
 def builtin_data(name: str) -> dict[str, Any]:

@@ -15,7 +15,15 @@ from pydantic import ValidationError
 from ..bearings.bearing_file import pydantic_error, read_toml
 from ..errors import InputError
 from ..units import shown
-from .builtins import _builtin_files, builtin_data, builtin_names, builtin_text
+from .builtins import (
+    _builtin_files,
+    all_builtin_names,
+    all_builtin_text,
+    builtin_data,
+    builtin_names,
+    builtin_text,
+    single_bearing_only,
+)
 from .overrides import apply_overrides
 from .schema import Case
 
@@ -120,14 +128,18 @@ def read_case(spec: str, overrides: list[str] | None = None) -> tuple[Case, Path
         data = tomllib.loads(builtin_text(spec))
         base = None
         where = f"case '{spec}'"
+    elif spec in all_builtin_names():
+        data, base, where = tomllib.loads(all_builtin_text(spec)), None, f"case '{spec}'"
     elif spec.lower().endswith(".toml") or Path(spec).exists():
         data = read_toml(spec, "case file")
         base = Path(spec).resolve().parent
         where = str(spec)
     else:
         raise InputError(
-            f"case '{spec}' is neither a built-in case ({', '.join(builtin_names())}) nor a file"
+            f"case '{spec}' is neither a built-in case ({', '.join(all_builtin_names())}) nor "
+            "a file"
         )
+    single_bearing_only(data, where)
     return case_from_mapping(apply_overrides(data, overrides), where), base
 
 

@@ -14,146 +14,216 @@ import math
 import tomllib
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from ..errors import InputError
 from ..units import to_si
+from .fields import Bool, Int, Q, Real, Strict, si, table_error
 
 __all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
            "supported_rotor_from_case", "parse_modes_speeds", "supports_builtin_names",
            "supports_builtin_text"]
 
-Num = float | int | str
+ANGLE_MAX = 2 * math.pi  #: the largest |angle| of a cage or an unbalance plane: 360 deg
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class ShaftTable(Strict):
+    length: Q("length", gt=0, hint="mm")
+    diameter: Q("length", gt=0, hint="mm")
+    density: Q("density", gt=0) = 7850.0
 
 
-class ShaftTable(_Strict):
-    length: Num
-    diameter: Num
-    density: Num = 7850.0
+class DiskTable(Strict):
+    position: Q("length", hint="mm")
+    mass: Q("mass", gt=0) | None = None
+    polar_inertia: Q("inertia", gt=0) | None = None
+    diametral_inertia: Q("inertia", gt=0) | None = None
+    diameter: Q("length", gt=0, hint="mm") | None = None
+    width: Q("length", ge=0, hint="mm") | None = None
+
+    @model_validator(mode="after")
+    def _one_description(self):
+        inertial = [k for k in ("mass", "polar_inertia", "diametral_inertia")
+                    if getattr(self, k) is not None]
+        if self.diameter is not None or self.width is not None:
+            if inertial:
+                raise table_error(f"give diameter and width, or mass, polar_inertia and "
+                                  f"diametral_inertia, not both ({inertial[0]} would be "
+                                  "ignored)")
+            if self.diameter is None or self.width is None:
+                raise table_error("a solid disk needs both diameter and width")
+        elif len(inertial) != 3:
+            raise table_error("give diameter and width, or mass, polar_inertia and "
+                              "diametral_inertia")
+        return self
 
 
-class DiskTable(_Strict):
-    position: Num
-    mass: Num | None = None
-    polar_inertia: Num | None = None
-    diametral_inertia: Num | None = None
-    diameter: Num | None = None
-    width: Num | None = None
-
-
-class RotorTable(_Strict):
-    mass: Num | None = None
-    transverse_inertia: Num | None = None
-    polar_inertia: Num | None = None
-    shaft_diameter: Num | None = None
+class RotorTable(Strict):
+    mass: Q("mass", gt=0) | None = None
+    transverse_inertia: Q("inertia", gt=0) | None = None
+    polar_inertia: Q("inertia", gt=0) | None = None
+    shaft_diameter: Q("length", gt=0, hint="mm") | None = None
     shaft: ShaftTable | None = None
     disks: list[DiskTable] = []
 
+    @model_validator(mode="after")
+    def _layout(self):
+        if self.shaft is not None:
+            given = [k for k in ("mass", "transverse_inertia", "polar_inertia", "shaft_diameter")
+                     if getattr(self, k) is not None]
+            if given:
+                raise table_error(f"give either shaft (and disks) or mass and inertias, not "
+                                  f"both ({given[0]} is given with shaft)")
+            return self
+        if self.disks:
+            raise table_error("disks needs shaft = {length, diameter}")
+        if self.mass is None:
+            raise table_error("give mass (and inertias), or shaft = {length, diameter}")
+        if (self.transverse_inertia is None) != (self.polar_inertia is None):
+            raise table_error("give both transverse_inertia and polar_inertia, or neither")
+        if self.transverse_inertia is not None and self.shaft_diameter is not None:
+            raise table_error("shaft_diameter has no effect with transverse_inertia and "
+                              "polar_inertia given: remove it (it only sizes the solid shaft "
+                              "assumed without inertias)")
+        return self
 
-class HousingTable(_Strict):
-    mass: Num
-    kxx: Num
-    kyy: Num
-    cxx: Num = 0.0
-    cyy: Num = 0.0
+
+class HousingTable(Strict):
+    mass: Q("mass", gt=0)
+    kxx: Q("stiffness", gt=0)
+    kyy: Q("stiffness", gt=0)
+    cxx: Q("damping", ge=0) = 0.0
+    cyy: Q("damping", ge=0) = 0.0
 
 
-class SupportFields(_Strict):
+#: support names: printable, at most this long (they are data in a result, never NetCDF names)
+NAME_MAX = 200
+
+
+class SupportFields(Strict):
     """The fields a support has on any rotor: its bearing (exactly one of designation,
     file, table, definition or linear), clearance, centrifugal loads, cage angle, housing
     and defects. Rigid rotors place it at ``z`` (:class:`SupportTable`), flexible ones at
     a ``node`` (:class:`rebdyn.flexible.case.SupportTable`)."""
 
-    name: str
-    cage_angle: Num = 0.0
+    name: Annotated[str, Field(min_length=1, max_length=NAME_MAX)]
+    cage_angle: Q("angle", max_abs=ANGLE_MAX) = 0.0
     designation: str | None = None
     file: str | None = None
     table: str | None = None
     definition: dict[str, Any] | None = None
-    clearance: Num | None = None
-    centrifugal: bool = False
-    linear: dict[str, Num] | None = None
+    clearance: Q("length", hint="um") | None = None
+    centrifugal: Bool = False
+    linear: dict[str, Any] | None = None
     housing: HousingTable | None = None
     defects: list[dict[str, Any]] = []
 
+    @model_validator(mode="after")
+    def _source(self):
+        if not self.name.isprintable() or self.name != self.name.strip():
+            raise table_error(f"name = {self.name!r} is invalid: a support name must be "
+                              "printable, without leading or trailing spaces")
+        given = [n for n in ("designation", "file", "table", "definition", "linear")
+                 if getattr(self, n) is not None]
+        if len(given) != 1:
+            raise table_error(f"give exactly one of designation, file, table, definition or "
+                              f"linear (got {', '.join(given) or 'none'})")
+        if self.linear is not None:
+            extra = [k for k in ("clearance", "cage_angle", "defects")
+                     if k in self.model_fields_set]
+            if self.centrifugal:
+                extra.insert(0, "centrifugal")
+            if extra:
+                raise table_error(f"{extra[0]} has no effect on a linear support (no rolling "
+                                  f"elements, no cage, no clearance): remove it")
+        return self
+
 
 class SupportTable(SupportFields):
-    z: Num
+    z: Q("length", hint="mm")
 
 
-class PointTable(_Strict):
-    z: Num
-    fx: Num = 0.0
-    fy: Num = 0.0
-    fz: Num = 0.0
+class PointTable(Strict):
+    z: Q("length", hint="mm")
+    fx: Q("force") = 0.0
+    fy: Q("force") = 0.0
+    fz: Q("force") = 0.0
 
 
-class LoadsTable(_Strict):
-    fx: Num = 0.0
-    fy: Num = 0.0
-    fz: Num = 0.0
-    mx: Num = 0.0
-    my: Num = 0.0
-    gravity: bool = False
+class LoadsTable(Strict):
+    fx: Q("force") = 0.0
+    fy: Q("force") = 0.0
+    fz: Q("force") = 0.0
+    mx: Q("moment") = 0.0
+    my: Q("moment") = 0.0
+    gravity: Bool = False
     points: list[PointTable] = []
 
 
-class PlaneTable(_Strict):
-    z: Num
-    amount: Num
-    angle: Num = 0.0
+class PlaneTable(Strict):
+    z: Q("length", hint="mm")
+    amount: Q("unbalance", ge=0)
+    angle: Q("angle", max_abs=ANGLE_MAX) = 0.0
 
 
-class UnbalanceTable(_Strict):
+class UnbalanceTable(Strict):
     model: Literal["paper", "classical", "none"] = "classical"
     planes: list[PlaneTable] = []
 
 
-class DampingTable(_Strict):
-    alpha: float = Field(0.0, ge=0)
-    beta: float = Field(0.0, ge=0)
+class DampingTable(Strict):
+    alpha: Q("frequency", ge=0) = 0.0
+    beta: Q("time", ge=0) = 0.0
 
 
-class ModelTable(_Strict):
+class ModelTable(Strict):
     dofs: Literal["planar", "lateral", "all"] = "lateral"
-    cycle_points: int = Field(64, ge=4)
+    cycle_points: Int = Field(64, ge=4, le=4096)
     force: str = "restoring"
 
 
-class IntegratorTable(_Strict):
+class IntegratorTable(Strict):
     method: str = "rk4"
-    steps_per_revolution: int = Field(256, ge=8, le=100_000)
-    rtol: float = Field(1e-8, gt=0, lt=1)
-    atol: float | None = Field(None, gt=0)
+    steps_per_revolution: Int = Field(256, ge=8, le=100_000)
+    rtol: Real = Field(1e-8, gt=0, lt=1)
+    atol: Real | None = Field(None, gt=0)
 
 
-class MeasurementTable(_Strict):
+class MeasurementTable(Strict):
     """``[measurement]``: the housing accelerometer (docs/diagnostics.md, "The measurement
     chain")."""
 
-    sampling_rate: Num
-    snr: float | None = Field(None, description="dB")
-    noise: Num | None = None
-    seed: int = Field(0, ge=0)
+    sampling_rate: Q("frequency", gt=0)
+    snr: Real | None = Field(None, description="dB")
+    noise: Q("acceleration", ge=0) | None = None
+    seed: Int = Field(0, ge=0)
+
+    @model_validator(mode="after")
+    def _one_noise(self):
+        if self.snr is not None and self.noise is not None:
+            raise table_error("give snr (dB) or noise (an rms level, e.g. '2 m/s^2'), not both")
+        return self
 
 
-class RunTable(_Strict):
-    duration: Num = "0.1 s"
-    transient: Num = 0.0
-    decimate: int = Field(1, ge=1, le=1_000_000)
+class RunTable(Strict):
+    duration: Q("time", gt=0) = "0.1 s"
+    transient: Q("time", ge=0) = 0.0
+    decimate: Int = Field(1, ge=1, le=1_000_000)
 
 
-class ModesTable(_Strict):
-    speeds: str | list[Num] = "0:20000:41"
+class ModesTable(Strict):
+    speeds: str | list[Any] = "0:20000:41"
 
 
-class SupportsCase(_Strict):
+class SpeedTable(Strict):
+    shaft: Q("angular_velocity", ge=0) | None = None
+    end: Q("angular_velocity", ge=0) | None = None
+    ramp_time: Q("time", ge=0) | None = None
+
+
+class SupportsCase(Strict):
     """The layout of a ``[[supports]]`` case (tables of ``docs/supports.md``)."""
 
     case: dict[str, Any] = {}
@@ -164,7 +234,7 @@ class SupportsCase(_Strict):
     damping: DampingTable = DampingTable()
     model: ModelTable = ModelTable()
     modes: ModesTable = ModesTable()
-    speed: dict[str, Any] = {}
+    speed: SpeedTable = SpeedTable()
     integrator: IntegratorTable = IntegratorTable()
     run: RunTable = RunTable()
     measurement: MeasurementTable | None = None
@@ -179,7 +249,8 @@ class SupportsCase(_Strict):
 
 
 def _si(value, unit: str, key: str) -> float:
-    """SI float of a number or a unit string in any unit convertible to ``unit``."""
+    """SI float of a number or a unit string in any unit convertible to ``unit`` (kept for
+    the library's callers; case keys are read by :func:`rebdyn.cases.fields.si`)."""
     if isinstance(value, bool):
         raise InputError(f"{key} = {value!r} is invalid: it must be a number or a unit string")
     if isinstance(value, int | float):
@@ -197,8 +268,12 @@ def _si(value, unit: str, key: str) -> float:
 
 
 def is_supports_mapping(data: dict) -> bool:
-    """True for a case mapping that lists ``[[supports]]``."""
-    return "supports" in data
+    """True for a rigid-rotor case mapping that lists ``[[supports]]`` (a flexible case,
+    whose ``[rotor]`` is a ROSS file or shaft segments, is read by
+    :mod:`rebdyn.flexible.case`)."""
+    from .builtins import case_kind
+
+    return case_kind(data) == "supports"
 
 
 def _supports_builtins() -> dict:
@@ -220,11 +295,23 @@ def supports_builtin_text(name: str) -> str | None:
     return None if p is None else p.read_text(encoding="utf-8")
 
 
+def validate_supports(data: dict, where: str) -> SupportsCase:
+    """A ``[[supports]]`` case mapping validated, or one InputError line."""
+    from .fields import one_line
+
+    try:
+        return SupportsCase.model_validate(data)
+    except ValidationError as exc:
+        raise one_line(exc, data, where) from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+
+
 def read_supports_case(spec: str, overrides: list[str] | None = None):
     """``(SupportsCase, base folder)`` from a TOML file, or None if it has no
     ``[[supports]]`` (then it is a single-bearing case for
     :func:`rebdyn.cases.loader.read_case`)."""
-    from ..bearings.bearing_file import pydantic_error, read_toml
+    from ..bearings.bearing_file import read_toml
     from .loader import _builtin_files, apply_overrides, builtin_text
 
     if spec in _supports_builtins():
@@ -238,89 +325,101 @@ def read_supports_case(spec: str, overrides: list[str] | None = None):
     if not is_supports_mapping(data):
         return None
     data = apply_overrides(data, overrides)
-    try:
-        return SupportsCase.model_validate(data), base
-    except ValidationError as exc:
-        raise pydantic_error(exc, where) from None
-    except InputError as exc:
-        raise InputError(f"{where}: {exc}") from None
+    return validate_supports(data, where), base
 
 
 def _rotor(t: RotorTable):
     from ..rotor import Disk, Rotor, shaft_and_disks
 
     if t.shaft is not None:
-        if t.mass is not None or t.transverse_inertia is not None:
-            raise InputError("rotor: give either shaft (and disks) or mass and inertias, not both")
         disks = []
         for i, d in enumerate(t.disks):
             k = f"rotor.disks[{i}]"
-            pos = _si(d.position, "m", f"{k}.position")
+            pos = si(d.position, "length", f"{k}.position")
             if d.diameter is not None:
-                disks.append(Disk.solid(pos, _si(d.diameter, "m", f"{k}.diameter"),
-                                        _si(d.width or 0.0, "m", f"{k}.width")))
-            elif None in (d.mass, d.polar_inertia, d.diametral_inertia):
-                raise InputError(f"{k}: give diameter and width, or mass, polar_inertia and "
-                                 "diametral_inertia")
+                disks.append(Disk.solid(pos, si(d.diameter, "length", f"{k}.diameter"),
+                                        si(d.width, "length", f"{k}.width")))
             else:
-                disks.append(Disk(pos, _si(d.mass, "kg", f"{k}.mass"),
-                                  _si(d.polar_inertia, "kg*m**2", f"{k}.polar_inertia"),
-                                  _si(d.diametral_inertia, "kg*m**2", f"{k}.diametral_inertia")))
+                disks.append(Disk(pos, si(d.mass, "mass", f"{k}.mass"),
+                                  si(d.polar_inertia, "inertia", f"{k}.polar_inertia"),
+                                  si(d.diametral_inertia, "inertia", f"{k}.diametral_inertia")))
         s = t.shaft
-        sr = shaft_and_disks(_si(s.length, "m", "rotor.shaft.length"),
-                             _si(s.diameter, "m", "rotor.shaft.diameter"), disks,
-                             _si(s.density, "kg/m**3", "rotor.shaft.density"))
+        sr = shaft_and_disks(si(s.length, "length", "rotor.shaft.length"),
+                             si(s.diameter, "length", "rotor.shaft.diameter"), disks,
+                             si(s.density, "density", "rotor.shaft.density"))
         return sr.rotor, sr.ends
-    if t.disks:
-        raise InputError("rotor.disks needs rotor.shaft = {length, diameter}")
-    if t.mass is None:
-        raise InputError("rotor: give mass (and inertias), or shaft = {length, diameter}")
-    m = to_si(t.mass, "mass", "rotor.mass")
-    if (t.transverse_inertia is None) != (t.polar_inertia is None):
-        raise InputError("rotor: give both transverse_inertia and polar_inertia, or neither")
+    m = si(t.mass, "mass", "rotor.mass")
     if t.transverse_inertia is not None:
-        return Rotor(m, to_si(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
-                     to_si(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
-    d = to_si(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
+        return Rotor(m, si(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
+                     si(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
+    d = si(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
     return Rotor.solid_shaft(m, d), None
 
 
-def _bearing(i: int, t: SupportTable, base, speed: float):
+def _linear(k: str, t, dofs: str | None):
+    """A linear support; a coefficient on a DOF the run leaves out is refused (it would be
+    ignored without a word)."""
     from ..bearings.linear import linear_bearing
+    from ..supports import DOF_SETS
+
+    where = f"{k}.linear"
+    model = linear_bearing(t.linear, name=t.name, where=where)
+    if dofs is not None:
+        keep = DOF_SETS[dofs]
+        letters = "xyzab"
+        for key, value in t.linear.items():
+            i, j = letters.index(key[1]), letters.index(key[2])
+            if (i not in keep or j not in keep) and si_linear(value, key, where) != 0.0:
+                left = ", ".join(("ux", "uy", "uz", "theta_x", "theta_y")[d] for d in range(5)
+                                 if d not in keep)
+                raise InputError(f"{where}.{key} = {value!r} has no effect with dofs = "
+                                 f"{dofs!r} (it leaves out {left}): remove it, or use dofs = "
+                                 "'all'")
+    return model
+
+
+def si_linear(value, key: str, where: str) -> float:
+    """The SI value of a linear support's coefficient ``key`` (kxx, cab, ...)."""
+    tilt = (key[1] in "ab") + (key[2] in "ab")
+    dim = {0: ("stiffness", "damping"), 1: ("force", "force_time"),
+           2: ("moment", "moment_time")}[tilt][key[0] == "c"]
+    return si(value, dim, f"{where}.{key}")
+
+
+def _bearing(i: int, t: SupportFields, base, speed: float, dofs: str | None = None):
     from .loader import build_bearing
     from .schema import BearingSection
 
     k = f"supports[{i}]"
-    given = [n for n in ("designation", "file", "table", "definition", "linear")
-             if getattr(t, n) is not None]
-    if len(given) != 1:
-        raise InputError(f"{k} ({t.name!r}): give exactly one of designation, file, table, "
-                         f"definition or linear (got {', '.join(given) or 'none'})")
     if t.linear is not None:
-        if t.clearance is not None or t.centrifugal:
-            raise InputError(f"{k}.linear has no clearance and no centrifugal loading: "
-                             "remove clearance/centrifugal")
-        return linear_bearing(t.linear, name=t.name, where=f"{k}.linear")
+        return _linear(k, t, dofs)
     try:
         section = BearingSection(designation=t.designation, file=t.file, table=t.table,
                                  definition=t.definition, clearance=t.clearance,
                                  centrifugal=t.centrifugal)
     except (InputError, ValidationError) as exc:
         raise InputError(f"{k}: {exc}".splitlines()[0]) from None
-    model = build_bearing(SimpleNamespace(bearing=section), base, speed)
+    try:
+        model = build_bearing(SimpleNamespace(bearing=section), base, speed)
+    except InputError as exc:
+        raise InputError(_support_key(str(exc), k, t)) from None
     if t.defects:
-        from ..bearings.bearing_file import pydantic_error
         from ..bearings.defects import with_defects
         from .schema import DefectSection
 
         found = []
         for j, d in enumerate(t.defects):
+            at = f"{k}.defects[{j}]"
             try:
                 found.append(DefectSection.model_validate(d).to_defect())
             except ValidationError as exc:
-                raise pydantic_error(exc, f"{k}.defects[{j}]") from None
+                from .fields import one_line
+
+                text = str(one_line(exc, d, "", prefix=at))
+                raise InputError(text.replace(f"{at}: bearing.defects.", f"{at}.")) from None
             except InputError as exc:
-                raise InputError(f"{k}.defects[{j}]: {exc}") from None
+                raise InputError(str(exc).replace("bearing.defects.", f"{at}.")
+                                 if "bearing.defects." in str(exc) else f"{at}: {exc}") from None
         try:
             model = with_defects(model, found)
         except InputError as exc:
@@ -328,39 +427,60 @@ def _bearing(i: int, t: SupportTable, base, speed: float):
     return model
 
 
+def _support_key(text: str, k: str, t) -> str:
+    """A bearing error keyed by the support: a clearance or preload error names
+    ``supports[i].clearance``, not the catalogue entry or ``bearing.clearance``."""
+    if "bearing.clearance" in text:
+        return text.replace("bearing.clearance", f"{k}.clearance")
+    if "clearance" in text and t.clearance is not None:
+        rule = (text.split(" is invalid: ", 1)[-1] if " is invalid: " in text
+                else text.split(": ", 1)[-1])
+        return f"{k}.clearance = {t.clearance!r} is invalid: {rule}"
+    return f"{k} ({t.name!r}): {text}"
+
+
 def build_supported_rotor(case: SupportsCase, base: Path | None = None, dofs: str | None = None):
     """The :class:`~rebdyn.supports.SupportedRotor` of a ``[[supports]]`` case."""
-    from ..supports import Housing, Loads, PointLoad, Support, SupportedRotor, UnbalancePlane
+    from ..supports import Loads, PointLoad, Support, SupportedRotor, UnbalancePlane
 
     rotor, ends = _rotor(case.rotor)
-    speed = to_si(case.speed.get("shaft", 0.0), "angular_velocity", "speed.shaft")
+    dofs = dofs or case.model.dofs
+    speed = si(case.speed.shaft or 0.0, "angular_velocity", "speed.shaft")
     supports = []
     for i, t in enumerate(case.supports):
         k = f"supports[{i}]"
-        h = None
-        if t.housing is not None:
-            ht = t.housing
-            h = Housing(_si(ht.mass, "kg", f"{k}.housing.mass"),
-                        _si(ht.kxx, "N/m", f"{k}.housing.kxx"),
-                        _si(ht.kyy, "N/m", f"{k}.housing.kyy"),
-                        _si(ht.cxx, "N*s/m", f"{k}.housing.cxx"),
-                        _si(ht.cyy, "N*s/m", f"{k}.housing.cyy"))
-        supports.append(Support(t.name, to_si(t.z, "length", f"{k}.z"), _bearing(i, t, base, speed),
-                                to_si(t.cage_angle, "angle", f"{k}.cage_angle"), h))
+        supports.append(Support(t.name, si(t.z, "length", f"{k}.z"),
+                                _bearing(i, t, base, speed, dofs),
+                                si(t.cage_angle, "angle", f"{k}.cage_angle"),
+                                housing(t.housing, k)))
     lt = case.loads
-    points = tuple(PointLoad(to_si(p.z, "length", f"loads.points[{j}].z"),
-                             *(to_si(getattr(p, c), "force", f"loads.points[{j}].{c}")
+    points = tuple(PointLoad(si(p.z, "length", f"loads.points[{j}].z"),
+                             *(si(getattr(p, c), "force", f"loads.points[{j}].{c}")
                                for c in ("fx", "fy", "fz")))
                    for j, p in enumerate(lt.points))
-    loads = Loads(tuple(to_si(getattr(lt, c), "force", f"loads.{c}") for c in ("fx", "fy", "fz")),
-                  tuple(to_si(getattr(lt, c), "moment", f"loads.{c}") for c in ("mx", "my")),
+    loads = Loads(tuple(si(getattr(lt, c), "force", f"loads.{c}") for c in ("fx", "fy", "fz")),
+                  tuple(si(getattr(lt, c), "moment", f"loads.{c}") for c in ("mx", "my")),
                   points, lt.gravity)
-    planes = tuple(UnbalancePlane(to_si(p.z, "length", f"unbalance.planes[{j}].z"),
-                                  _si(p.amount, "kg*m", f"unbalance.planes[{j}].amount"),
-                                  to_si(p.angle, "angle", f"unbalance.planes[{j}].angle"))
+    planes = tuple(UnbalancePlane(si(p.z, "length", f"unbalance.planes[{j}].z"),
+                                  si(p.amount, "unbalance", f"unbalance.planes[{j}].amount"),
+                                  si(p.angle, "angle", f"unbalance.planes[{j}].angle"))
                    for j, p in enumerate(case.unbalance.planes))
-    return SupportedRotor(rotor, supports, loads, dofs or case.model.dofs, ends, planes,
-                          case.damping.alpha, case.damping.beta)
+    return SupportedRotor(rotor, supports, loads, dofs, ends, planes,
+                          si(case.damping.alpha, "frequency", "damping.alpha"),
+                          si(case.damping.beta, "time", "damping.beta"))
+
+
+def housing(ht: HousingTable | None, k: str):
+    """The :class:`~rebdyn.supports.Housing` of a support's ``housing`` table (SI)."""
+    from ..supports import Housing
+
+    if ht is None:
+        return None
+    return Housing(si(ht.mass, "mass", f"{k}.housing.mass"),
+                   si(ht.kxx, "stiffness", f"{k}.housing.kxx"),
+                   si(ht.kyy, "stiffness", f"{k}.housing.kyy"),
+                   si(ht.cxx, "damping", f"{k}.housing.cxx"),
+                   si(ht.cyy, "damping", f"{k}.housing.cyy"))
 
 
 def supported_rotor_from_case(case, base: Path | None = None, dofs: str | None = None):

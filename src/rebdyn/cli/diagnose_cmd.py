@@ -73,7 +73,7 @@ def diagnose_cmd(
     from ..diagnostics import characteristic_frequencies, diagnose_signal
     from ..diagnostics.dataset import run_bearing, run_signal, run_speed
     from ..diagnostics.verdict import HARMONICS, min_bandwidth, rule_text
-    from ..io import load_dataset
+    from ..io import load_dataset, support_record
 
     if plot:
         from ..atomic import check_destination
@@ -88,7 +88,8 @@ def diagnose_cmd(
     if not omega > 0:
         raise InputError(f"--speed {speed!r} is invalid: it must be > 0")
     # the contact angle of the simulated bearing's cage ratio when the run records it
-    alpha = None if spec or sig.support is None else ds.attrs.get(f"contact_angle_{sig.support}")
+    alpha = (None if spec or sig.support is None
+             else support_record(ds, "contact_angle", sig.support))
     freqs = characteristic_frequencies(geom, omega,
                                        None if alpha is None else float(alpha))
     need = min_bandwidth(freqs)

@@ -115,6 +115,8 @@ def run_cmd(
     dt_s = dt_seconds(dt, steps_per_rev)
     extra = _overrides(speed, fx, fy, eccentricity, model, reading, unbalance, integrator,
                        steps_per_rev, rtol, atol, duration, transient, decimate, sets)
+    if case is not None and _run_flexible(case, extra, dt_s, out, csv, json_out, quiet):
+        return
     if case is not None and _run_supports(case, extra, dt_s, out, csv, json_out, quiet):
         return
     if out is not None and not out.endswith(".nc"):
@@ -171,6 +173,24 @@ def run_cmd(
     if quiet:
         return
     _print_summary(c, summary, out)
+
+
+def _run_flexible(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
+    """Run a flexible-rotor case (:mod:`rebdyn.flexible.cli`); False for any other case."""
+    from ..flexible.case import is_flexible_case
+
+    if not is_flexible_case(case):
+        return False
+    if dt_s is not None:
+        raise InputError("--dt is invalid with a flexible case: give --set run.dt='1 us'")
+    if csv:
+        raise InputError(f"--csv {csv!r} is invalid with a flexible case: write --out FILE.nc")
+    if out is not None and not out.endswith(".nc"):
+        raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
+    from ..flexible.cli import run_flexible
+
+    run_flexible(case, extra, out, json_out, quiet, simulate_run=True)
+    return True
 
 
 def _run_supports(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
@@ -270,10 +290,9 @@ def case_show(name: str = typer.Argument(..., help="Built-in case name.")) -> No
 
     Example: rebdyn case show wang-zhu-2019 > my-case.toml
     """
-    from ..cases import builtin_text
-    from ..cases.supports import supports_builtin_text
+    from ..cases.builtins import all_builtin_text
 
-    sys.stdout.write(supports_builtin_text(name) or builtin_text(name))
+    sys.stdout.write(all_builtin_text(name))
 
 
 @case_app.command("list")
@@ -282,10 +301,9 @@ def case_list() -> None:
 
     Example: rebdyn case list
     """
-    from ..cases import builtin_names
-    from ..cases.supports import supports_builtin_names
+    from ..cases.builtins import all_builtin_names
 
-    for n in sorted(builtin_names() + supports_builtin_names()):
+    for n in all_builtin_names():
         print(n)
 
 
@@ -303,7 +321,13 @@ def case_check(
     """
     from ..cases import read_case, resolve
     from ..cases.supports import read_supports_case
+    from ..flexible.case import is_flexible_case
 
+    if is_flexible_case(file):
+        from ..flexible.cli import check_flexible
+
+        check_flexible(file, sets, resolve_objects)
+        return
     got = read_supports_case(file, sets)
     if got is not None:
         from ..supports_cli import check_supports

@@ -189,7 +189,9 @@ def run_bearing(ds, support: str | None = None, where: str = "the result"):
     from ..bearings.bearing_file import bearing_from_mapping, load_bearing_file
 
     if support is not None:
-        name = ds.attrs.get(f"bearing_{support}", ds.attrs.get("bearing"))
+        from ..io import support_record
+
+        name = support_record(ds, "bearing_designation", support) or ds.attrs.get("bearing")
         if name:
             return catalogue.get(str(name))
     text = ds.attrs.get("case_toml")

@@ -28,84 +28,101 @@ from __future__ import annotations
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import Field, ValidationError, model_validator
 
-from ..cases.supports import ModesTable, SupportFields
+from ..cases.fields import Bool, Int, Q, Real, Strict, si, table_error
+from ..cases.supports import ANGLE_MAX, ModesTable, SupportFields
 from ..errors import InputError
 
 __all__ = ["FlexibleCase", "read_flexible_case", "build_flexible_system", "builtin_flexible",
            "is_flexible_mapping"]
 
-Num = float | int | str
+#: the most finite elements a flexible rotor may have (its matrices are dense: 4 DOFs a node)
+MAX_ELEMENTS = 1000
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class DiskTable(Strict):
+    node: Int = Field(ge=0)
+    mass: Q("mass", gt=0)
+    polar_inertia: Q("inertia", ge=0)
+    diametral_inertia: Q("inertia", ge=0)
 
 
-class DiskTable(_Strict):
-    node: int
-    mass: Num
-    polar_inertia: Num
-    diametral_inertia: Num
-
-
-class RotorTable(_Strict):
+class RotorTable(Strict):
     ross: str | None = None
-    segments: list[list[Num]] | None = None
-    elements: int = 2
+    segments: list[Annotated[list[Q("length", gt=0, hint="mm")],
+                             Field(min_length=2, max_length=3)]] | None = None
+    elements: Int = Field(2, ge=1, le=MAX_ELEMENTS)
     disks: list[DiskTable] = []
-    density: Num = 7850.0
-    young: Num = 211e9
-    poisson: float = 0.3
+    density: Q("density", gt=0) = 7850.0
+    young: Q("pressure", gt=0) = 211e9
+    poisson: Real = Field(0.3, gt=-1.0, lt=0.5)
+
+    @model_validator(mode="after")
+    def _one_rotor(self):
+        if (self.ross is None) == (self.segments is None):
+            raise table_error("give exactly one of 'ross' (a ROSS rotor file) or 'segments'")
+        if self.segments is not None:
+            if not self.segments:
+                raise table_error("segments = [] is invalid: give at least one (length, "
+                                  "outer diameter) segment")
+            if len(self.segments) * self.elements > MAX_ELEMENTS:
+                raise table_error(f"{len(self.segments)} segments x {self.elements} elements "
+                                  f"is more than {MAX_ELEMENTS} elements: lower 'elements'")
+            last = len(self.segments) * self.elements
+            for i, d in enumerate(self.disks):
+                if d.node > last:
+                    raise table_error(f"disks[{i}].node = {d.node} does not exist: the rotor "
+                                      f"has nodes 0..{last}")
+        return self
 
 
-class ReductionTable(_Strict):
-    cutoff: Num
+class ReductionTable(Strict):
+    cutoff: Q("angular_velocity", gt=0)
 
 
 class SupportTable(SupportFields):
     """A support at a node: the fields of a rigid rotor's support
     (:class:`rebdyn.cases.supports.SupportFields`) with ``node`` instead of ``z``."""
 
-    node: int
+    node: Int = Field(ge=0)
 
 
-class LoadsTable(_Strict):
-    gravity: bool = False
+class LoadsTable(Strict):
+    gravity: Bool = False
 
 
-class UnbalanceTable(_Strict):
-    node: int
-    amount: Num
-    angle: Num = 0.0
+class UnbalanceTable(Strict):
+    node: Int = Field(ge=0)
+    amount: Q("unbalance", ge=0)
+    angle: Q("angle", max_abs=ANGLE_MAX) = 0.0
 
 
-class DampingTable(_Strict):
-    alpha: float = 0.0
-    beta: float = 0.0
-    zeta: float = 0.0
+class DampingTable(Strict):
+    alpha: Q("frequency", ge=0) = 0.0
+    beta: Q("time", ge=0) = 0.0
+    zeta: Real = Field(0.0, ge=0, lt=1)
 
 
-class RunTable(_Strict):
-    speed: Num = 0.0
-    speed_end: Num | None = None
-    t_end: Num = 0.1
+class RunTable(Strict):
+    speed: Q("angular_velocity", ge=0) = 0.0
+    speed_end: Q("angular_velocity", ge=0) | None = None
+    t_end: Q("time", gt=0) = "0.1 s"
     method: Literal["rk4", "central", "newmark"] = "rk4"
-    dt: Num | None = None
-    every: int = 1
+    dt: Q("time_step", gt=0) | None = None
+    every: Int = Field(1, ge=1, le=1_000_000)
 
 
-class FlexibleCase(_Strict):
+class FlexibleCase(Strict):
     """A flexible-rotor case file: the rotor (ROSS file or shaft segments), the
     reduction, the supports at nodes, loads, speed and run settings (docs/flexible.md)."""
 
     case: dict[str, Any] = {}
     rotor: RotorTable
     reduction: ReductionTable
-    supports: list[SupportTable]
+    supports: list[SupportTable] = Field(min_length=1)
     loads: LoadsTable = LoadsTable()
     unbalance: list[UnbalanceTable] = []
     damping: DampingTable = DampingTable()
@@ -143,7 +160,7 @@ def builtin_flexible() -> list[str]:
 
 def read_flexible_case(spec: str, overrides: list[str] | None = None):
     """``(FlexibleCase, base folder)`` of a built-in name or a TOML file."""
-    from ..bearings.bearing_file import pydantic_error, read_toml
+    from ..bearings.bearing_file import read_toml
     from ..cases.loader import apply_overrides
 
     files = _builtin()
@@ -156,76 +173,77 @@ def read_flexible_case(spec: str, overrides: list[str] | None = None):
         raise InputError(f"{where}: [rotor] has neither 'ross' nor 'segments': a flexible case "
                          "names a ROSS rotor file or shaft segments")
     data = apply_overrides(data, overrides)
+    return validate_flexible(data, where), base
+
+
+def validate_flexible(data: dict, where: str) -> FlexibleCase:
+    """A flexible case mapping validated, or one InputError line."""
+    from ..cases.fields import one_line
+
     try:
-        return FlexibleCase.model_validate(data), base
+        return FlexibleCase.model_validate(data)
     except ValidationError as exc:
-        raise pydantic_error(exc, where) from None
+        raise one_line(exc, data, where) from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
 
 
 def _rotor(t: RotorTable, base):
-    from ..cases.supports import _si
     from .model import from_ross_file, from_segments
 
-    if (t.ross is None) == (t.segments is None):
-        raise InputError("rotor: give exactly one of 'ross' (a ROSS rotor file) or 'segments'")
     if t.ross is not None:
         p = Path(t.ross)
         if not p.is_absolute() and base is not None:
             p = base / p
         return from_ross_file(p)
-    segs = []
-    for i, s in enumerate(t.segments):
-        segs.append(tuple(_si(v, "m", f"rotor.segments[{i}][{j}]") for j, v in enumerate(s)))
-    disks = [(d.node, _si(d.mass, "kg", f"rotor.disks[{i}].mass"),
-              _si(d.polar_inertia, "kg m^2", f"rotor.disks[{i}].polar_inertia"),
-              _si(d.diametral_inertia, "kg m^2", f"rotor.disks[{i}].diametral_inertia"))
+    segs = [tuple(si(v, "length", f"rotor.segments[{i}][{j}]") for j, v in enumerate(s))
+            for i, s in enumerate(t.segments)]
+    disks = [(d.node, si(d.mass, "mass", f"rotor.disks[{i}].mass"),
+              si(d.polar_inertia, "inertia", f"rotor.disks[{i}].polar_inertia"),
+              si(d.diametral_inertia, "inertia", f"rotor.disks[{i}].diametral_inertia"))
              for i, d in enumerate(t.disks)]
     return from_segments(segs, disks, elements_per_segment=t.elements,
-                         density=_si(t.density, "kg/m^3", "rotor.density"),
-                         young=_si(t.young, "Pa", "rotor.young"), poisson=t.poisson)
+                         density=si(t.density, "density", "rotor.density"),
+                         young=si(t.young, "pressure", "rotor.young"), poisson=t.poisson)
 
 
 def build_flexible_system(case: FlexibleCase, base: Path | None = None):
     """The :class:`~rebdyn.flexible.system.FlexibleSystem` of a case."""
-    from ..cases.supports import _bearing, _si
-    from ..supports import Housing
+    from ..cases.supports import _bearing, housing
     from .system import FlexibleSystem, FlexSupport, FlexUnbalance
 
     rotor = _rotor(case.rotor, base)
-    speed = _si(case.run.speed, "rad/s", "run.speed")
+    for i, d in enumerate(case.rotor.disks):
+        rotor.check_node(d.node, f"rotor.disks[{i}].node")
+    speed = si(case.run.speed, "angular_velocity", "run.speed")
     sups = []
     for i, t in enumerate(case.supports):
         k = f"supports[{i}]"
-        bearing = _bearing(i, t, base, speed)
         rotor.check_node(t.node, f"{k}.node")
-        h = None
-        if t.housing is not None:
-            ht = t.housing
-            h = Housing(_si(ht.mass, "kg", f"{k}.housing.mass"),
-                        _si(ht.kxx, "N/m", f"{k}.housing.kxx"),
-                        _si(ht.kyy, "N/m", f"{k}.housing.kyy"),
-                        _si(ht.cxx, "N*s/m", f"{k}.housing.cxx"),
-                        _si(ht.cyy, "N*s/m", f"{k}.housing.cyy"))
+        bearing = _bearing(i, t, base, speed)
         sups.append(FlexSupport(t.name, t.node, bearing,
-                                _si(t.cage_angle, "rad", f"{k}.cage_angle"), housing=h))
-    unb = [FlexUnbalance(u.node, _si(u.amount, "kg m", f"unbalance[{i}].amount"),
-                         _si(u.angle, "rad", f"unbalance[{i}].angle"))
-           for i, u in enumerate(case.unbalance)]
-    cutoff = _si(case.reduction.cutoff, "rad/s", "reduction.cutoff")
+                                si(t.cage_angle, "angle", f"{k}.cage_angle"),
+                                housing=housing(t.housing, k)))
+    unb = []
+    for i, u in enumerate(case.unbalance):
+        rotor.check_node(u.node, f"unbalance[{i}].node")
+        unb.append(FlexUnbalance(u.node, si(u.amount, "unbalance", f"unbalance[{i}].amount"),
+                                 si(u.angle, "angle", f"unbalance[{i}].angle")))
+    cutoff = si(case.reduction.cutoff, "angular_velocity", "reduction.cutoff")
+    d = case.damping
     return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
-                          alpha=case.damping.alpha, beta=case.damping.beta,
-                          zeta=case.damping.zeta)
+                          alpha=si(d.alpha, "frequency", "damping.alpha"),
+                          beta=si(d.beta, "time", "damping.beta"), zeta=d.zeta)
 
 
 def run_settings(case: FlexibleCase) -> dict:
     """Keyword arguments of :func:`rebdyn.flexible.simulate` from ``[run]`` (SI)."""
-    from ..cases.supports import _si
-
     r = case.run
-    out = {"t_end": _si(r.t_end, "s", "run.t_end"), "speed": _si(r.speed, "rad/s", "run.speed"),
+    out = {"t_end": si(r.t_end, "time", "run.t_end"),
+           "speed": si(r.speed, "angular_velocity", "run.speed"),
            "method": r.method, "every": r.every}
     if r.speed_end is not None:
-        out["speed_end"] = _si(r.speed_end, "rad/s", "run.speed_end")
+        out["speed_end"] = si(r.speed_end, "angular_velocity", "run.speed_end")
     if r.dt is not None:
-        out["dt"] = _si(r.dt, "s", "run.dt")
+        out["dt"] = si(r.dt, "time_step", "run.dt")
     return out

@@ -40,30 +40,63 @@ def flexible_cmd(
 
     Example: rebdyn flexible flexible-rotor --out runup.nc
     """
+    run_flexible(case, sets, out, json_out, False, simulate_run=out is not None)
+
+
+def plan_flexible(case: str, sets):
+    """``(case, system, run settings, step plan)`` of a flexible case: every refusal (one
+    line, the size guards included) before the run."""
+    from .case import build_flexible_system, read_flexible_case, run_settings
+    from .response import step_plan
+
+    c, base = read_flexible_case(case, sets)
+    system = build_flexible_system(c, base)
+    kw = run_settings(c)
+    return c, system, kw, step_plan(system, **kw)
+
+
+def check_flexible(case: str, sets, resolve: bool = True) -> None:
+    """``rebdyn case check`` of a flexible case."""
+    from .case import read_flexible_case
+
+    if not resolve:
+        read_flexible_case(case, sets)
+        print(f"{case}: valid")
+        return
+    c, system, kw, plan = plan_flexible(case, sets)
+    print(f"{case}: valid (flexible rotor, {len(system.rotor.nodes)} nodes, "
+          f"{len(system.supports)} supports, {kw['method']}, {plan['nsteps']} steps of "
+          f"{plan['dt']:.4g} s)")
+
+
+def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
+                 simulate_run: bool) -> None:
+    """``rebdyn flexible`` (and ``rebdyn run`` of a flexible case): the frequencies, and
+    with ``simulate_run`` the time response written to ``out`` (kept elsewhere when the
+    write fails, as every run's result)."""
     from ..atomic import atomic_path, check_destination, write_or_keep
     from ..cli.common import print_json
-    from .case import build_flexible_system, read_flexible_case, run_settings
     from .response import simulate
 
     if out is not None:
         check_destination(out, "--out")
-    c, base = read_flexible_case(case, sets)
-    system = build_flexible_system(c, base)
-    kw = run_settings(c)
+    c, system, kw, plan = plan_flexible(case, sets)
     info = summary(system, kw["speed"])
-    if out is not None:
+    if simulate_run:
         ds = simulate(system, **kw)
-
-        def save(path):
-            with atomic_path(path, suffix=".nc.part") as tmp:
-                ds.to_netcdf(tmp)
-
-        write_or_keep(save, out, "--out")
-        info["out"] = str(out)
         info["dt"] = ds.attrs["dt"]
         info["steps"] = int(round(kw["t_end"] / ds.attrs["dt"]))
+        if out is not None:
+            def save(path):
+                with atomic_path(path, suffix=".nc.part") as tmp:
+                    ds.to_netcdf(tmp)
+
+            write_or_keep(save, out, "--out")
+            info["out"] = str(out)
     if json_out:
         print_json(info)
+        return
+    if quiet:
         return
     typer.echo(f"{len(info['nodes'])} nodes, mass {info['mass']:.4g} kg; Craig-Bampton: "
                f"{info['boundary_dofs']} boundary DOFs + {info['retained_modes']} modes "
@@ -76,8 +109,9 @@ def flexible_cmd(
     for s in info["supports"]:
         typer.echo(f"  support {s['name']} (node {s['node']}): static x {s['x']:.4g} m, "
                    f"y {s['y']:.4g} m")
-    if out is not None:
-        typer.echo(f"{info['steps']} steps of {info['dt']:.4g} s written to {out}")
+    if simulate_run:
+        where = f" written to {out}" if out is not None else ""
+        typer.echo(f"{info['steps']} steps of {info['dt']:.4g} s{where}")
 
 
 def register(app: typer.Typer) -> None:

@@ -59,6 +59,52 @@ def check_centrifugal(system: FlexibleSystem, w0: float, w1: float) -> None:
                 "(BearingModel.with_speed)")
 
 
+#: the most numbers a flexible run may save (~2 GB) and the most steps it may take
+MAX_SAVED_VALUES = 250_000_000
+MAX_STEPS = 2_000_000_000
+
+
+def step_plan(system: FlexibleSystem, t_end: float, *, speed: float,
+              speed_end: float | None = None, method: str = "rk4", dt: float | None = None,
+              every: int = 1) -> dict:
+    """The step of a run (:func:`simulate`: the explicit methods' bound from the reduced
+    model's highest frequency at the static equilibrium), its step and saved-point counts,
+    and the refusals of a run too long for the memory (saved numbers) or for time (steps),
+    all before any step is taken."""
+    w1 = float(speed if speed_end is None else speed_end)
+    wdot = (w1 - float(speed)) / float(t_end)
+    check_centrifugal(system, float(speed), w1)
+    p0, tang = system.static_equilibrium()
+    wmax = system.highest_frequency(tang, max(abs(float(speed)), abs(w1)))
+    bound = BOUNDS.get(method)
+    if dt is None:
+        dt = 0.5 * bound / wmax if bound else 2 * math.pi / system.red.cutoff / 20
+    if not (math.isfinite(dt) and dt > 0):
+        raise InputError(f"dt = {dt!r} is invalid: it must be > 0 s")
+    if bound and dt * wmax > bound:
+        name = "RK4" if method == "rk4" else "central difference"
+        raise InputError(
+            f"dt = {dt:.6g} s is too long for the explicit {name}: the reduced model's highest "
+            f"frequency is {wmax:.6g} rad/s, so dt must be <= {bound / wmax:.6g} s "
+            "(lower the cut-off or use method = 'newmark')"
+        )
+    steps = t_end / dt
+    n = system.M.shape[0]
+    per_point = 2 * n + 2 * len(system.supports) + 2 * len(system.probes) + 2
+    most = MAX_SAVED_VALUES // per_point
+    if steps > MAX_STEPS or steps / every > most:
+        raise InputError(
+            f"run.t_end = {t_end:g} s would take {steps:.3g} steps of {dt:.3g} s and save "
+            f"{steps / every:.3g} points ({per_point} numbers each), more than {MAX_STEPS:.3g} "
+            f"steps or {most} points (~2 GB): shorten run.t_end or raise run.every")
+    # a whole number of output intervals, so the last sample is at t_end (dt shortens a
+    # little, never lengthens)
+    nsteps = max(1, math.ceil(t_end / dt / every - 1e-9)) * every
+    dt = t_end / nsteps
+    return {"dt": dt, "nsteps": nsteps, "nout": nsteps // every + 1, "wmax": wmax,
+            "speed_end": w1, "wdot": wdot, "p0": p0}
+
+
 def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: float | None = None,
              method: str = "rk4", dt: float | None = None, every: int = 1,
              tol: float = 1e-10, max_iter: int = 30, start: str = "equilibrium") -> xr.Dataset:
@@ -80,32 +126,15 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
         raise InputError(f"method = {method!r} is unknown: use 'rk4', 'central' or 'newmark'")
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise InputError(f"every = {every!r} is invalid: it must be an integer >= 1")
-    w1 = float(speed if speed_end is None else speed_end)
-    wdot = (w1 - float(speed)) / float(t_end)
+    plan = step_plan(system, t_end, speed=speed, speed_end=speed_end, method=method, dt=dt,
+                     every=every)
+    wdot, wmax = plan["wdot"], plan["wmax"]
+    dt, nsteps, nout = plan["dt"], plan["nsteps"], plan["nout"]
     if start not in ("equilibrium", "zero"):
         raise InputError(f"start = {start!r} is unknown: use 'equilibrium' or 'zero'")
-    check_centrifugal(system, float(speed), w1)
-    p0, tang = system.static_equilibrium()
+    p0 = plan["p0"]
     if start == "zero":
         p0 = np.zeros_like(p0)
-    wmax = system.highest_frequency(tang, max(abs(float(speed)), abs(w1)))
-    bound = BOUNDS.get(method)
-    if dt is None:
-        dt = 0.5 * bound / wmax if bound else 2 * math.pi / system.red.cutoff / 20
-    if not (math.isfinite(dt) and dt > 0):
-        raise InputError(f"dt = {dt!r} is invalid: it must be > 0 s")
-    if bound and dt * wmax > bound:
-        name = "RK4" if method == "rk4" else "central difference"
-        raise InputError(
-            f"dt = {dt:.6g} s is too long for the explicit {name}: the reduced model's highest "
-            f"frequency is {wmax:.6g} rad/s, so dt must be <= {bound / wmax:.6g} s "
-            "(lower the cut-off or use method = 'newmark')"
-        )
-    # a whole number of output intervals, so the last sample is at t_end (dt shortens a
-    # little, never lengthens)
-    nsteps = max(1, math.ceil(t_end / dt / every - 1e-9)) * every
-    dt = t_end / nsteps
-    nout = nsteps // every + 1
     n = system.M.shape[0]
     pk, rol = system.packed()
     Bu, amt, ang = system.unbalance_arrays()

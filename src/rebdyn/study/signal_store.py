@@ -344,8 +344,9 @@ def record_dataset(signals, index: int):
                        {"units": "m/s^2", "long_name": "housing acceleration"}),
          "speed": (("time_acc",), np.full(t.size, float(r["speed"])), {"units": "rad/s"})},
         coords={"time_acc": ("time_acc", t, {"units": "s"}), "support": [sup],
-                "hdof": ["x", "y"]},
-        attrs={"model": "supports", f"bearing_{sup}": str(signals.attrs["bearing"]),
-               f"contact_angle_{sup}": float(signals.attrs["contact_angle"]),
-               "signal_set_record": str(r["id"].values), "kind": str(r["kind"].values)})
+                "hdof": ["x", "y"],
+                "bearing_designation": ("support", [str(signals.attrs["bearing"])]),
+                "contact_angle": ("support", [float(signals.attrs["contact_angle"])])},
+        attrs={"model": "supports", "signal_set_record": str(r["id"].values),
+               "kind": str(r["kind"].values)})
     return out

@@ -95,7 +95,7 @@ def is_signal_study(sc) -> bool:
 
 
 def _label_values(key: str, values) -> list:
-    from ..cases.supports import _si
+    from ..cases.fields import si
 
     if not isinstance(values, list):
         raise InputError(f"study.grid.{key} = {values!r} is invalid: give a list of values")
@@ -115,14 +115,9 @@ def _label_values(key: str, values) -> list:
                 raise InputError(f"{where} is invalid: a seed is a whole number >= 0")
             out.append((v, int(v)))
         else:
-            unit, rule = {"width": ("m", "> 0"), "speed": ("rad/s", "> 0"),
-                          "load": ("N", "finite")}[key]
-            if key == "speed" and isinstance(v, str):
-                from ..units import to_si
-
-                x = to_si(v, "angular_velocity", f"study.grid.{key}[{k}]")
-            else:
-                x = _si(v, unit, f"study.grid.{key}[{k}]")
+            dim, rule = {"width": ("length", "> 0"), "speed": ("angular_velocity", "> 0"),
+                         "load": ("force", "finite")}[key]
+            x = si(v, dim, f"study.grid.{key}[{k}]", hint_unit="mm" if key == "width" else None)
             if rule == "> 0" and not x > 0:
                 raise InputError(f"{where} is invalid: it must be > 0")
             out.append((v, float(x)))
@@ -135,7 +130,7 @@ def _defaults(sc, support: int) -> dict:
     d = t.defects[0] if t.defects else None
     values: dict[str, list] = {
         "kind": [d["kind"] if d else "none"],
-        "speed": [sc.speed.get("shaft")],
+        "speed": [sc.speed.shaft],
         "load": [sc.loads.fy],
         "seed": [sc.measurement.seed if sc.measurement is not None else 0],
     }
@@ -212,7 +207,7 @@ def plan_signals(sc, base: Path | None = None) -> SignalPlan:
     if sc.integrator.method != "rk4":
         raise InputError(f"integrator.method = {sc.integrator.method!r} is invalid in a "
                          "signal-set study: it runs RK4 with the step rule of docs/defects.md")
-    if sc.speed.get("end") is not None or sc.speed.get("ramp_time") is not None:
+    if sc.speed.end is not None or sc.speed.ramp_time is not None:
         raise InputError("speed.end and speed.ramp_time are invalid in a signal-set study: "
                          "every record is at a constant speed (study.grid.speed)")
     values = _defaults(sc, support)
