@@ -347,8 +347,8 @@ class SupportedRotor:
                     "its moment needs the tilts ('lateral' or 'all'), or put it at z = 0"
                 )
         if self.dofs == "lateral" and W[2] != 0.0:
-            raise InputError(f"dofs = 'lateral' is invalid with an axial load Fz = {W[2]!r} N: "
-                             "use dofs = 'all'")
+            raise InputError(f"dofs = 'lateral' is invalid with an axial load Fz = "
+                             f"{float(W[2]):.6g} N: use dofs = 'all'")
 
     # ---- properties -----------------------------------------------------------------
     @property

@@ -76,9 +76,18 @@ KIND_TEXT = {"single": "single-bearing case ([bearing])",
 def case_kind(data: dict) -> str:
     """``single``, ``supports`` or ``flexible``: the kind of a case mapping."""
     rotor = data.get("rotor")
-    if isinstance(rotor, dict) and ("ross" in rotor or "segments" in rotor):
+    if isinstance(rotor, dict) and FLEXIBLE_ROTOR_KEYS & set(rotor):
         return "flexible"
+    sups = data.get("supports")
+    if isinstance(sups, list) and any(isinstance(s, dict) and "node" in s for s in sups):
+        return "flexible"  # supports at nodes: a flexible case without its rotor keys
     return "supports" if "supports" in data else "single"
+
+
+#: keys of [rotor] that only a flexible case has (a ROSS file or shaft segments, and the
+#: finite elements' material): a case with one of them is read as flexible, so a missing
+#: 'segments' is named as such and not as a rigid rotor's missing key
+FLEXIBLE_ROTOR_KEYS = {"ross", "segments", "elements", "young", "poisson"}
 
 
 def single_bearing_only(data: dict, where: str) -> None:

@@ -22,7 +22,8 @@ from pydantic_core import PydanticCustomError
 from ..errors import InputError
 from ..units import DIMENSIONS, MAX_SI, MIN_SI, bare_number, quantity, shown
 
-__all__ = ["Q", "Strict", "Int", "Bool", "Real", "si", "one_line", "rule_error", "EXTRA"]
+__all__ = ["Q", "Strict", "Int", "Bool", "Real", "Name", "si", "one_line", "rule_error", "EXTRA",
+           "unique"]
 
 #: quantities beyond rebdyn.units.DIMENSIONS: SI unit, the unit of a bare number (None:
 #: a bare number other than 0 is refused), an example
@@ -193,6 +194,8 @@ def one_line(exc, data, where: str, prefix: str = "") -> InputError:
                 "literal_error": f"it must be one of {ctx.get('expected')}",
                 "string_too_short": f"it must have at least {ctx.get('min_length')} character(s)",
                 "string_too_long": f"it must have at most {ctx.get('max_length')} characters",
+                "too_short": f"it must have at least {ctx.get('min_length')} item(s)",
+                "too_long": f"it must have at most {ctx.get('max_length')} items",
                 }.get(kind, err["msg"])
     shown_value = shown(value if value is not None else err.get("input"))
     return InputError(f"{head}{key} = {shown_value} is invalid: {rule}")
@@ -201,3 +204,26 @@ def one_line(exc, data, where: str, prefix: str = "") -> InputError:
 def table_error(rule: str) -> PydanticCustomError:
     """A table-level error (``rotor.disks[0]: give ... or ...``) for a model validator."""
     return PydanticCustomError("rebdyn_table", "{rule}", {"rule": rule})
+
+
+def unique(items, attr: str, table: str, rule: str) -> None:
+    """One line when two entries of ``table`` (``supports``) share ``attr``:
+    ``supports[2].name = 'B' is invalid: supports[1] has it too; RULE``."""
+    seen: dict = {}
+    for j, item in enumerate(items):
+        v = getattr(item, attr)
+        if v in seen:
+            raise InputError(f"{table}[{j}].{attr} = {shown(v)} is invalid: {table}[{seen[v]}] "
+                             f"has it too; {rule}")
+        seen[v] = j
+
+
+def _printable_name(name: str) -> str:
+    if not name.isprintable() or name != name.strip():
+        raise rule_error("a name must be printable, without leading or trailing spaces")
+    return name
+
+
+#: the name of a support (or a station, a defect): printable, no leading or trailing
+#: space, 1 to 200 characters; a result stores it as data, never in a NetCDF name
+Name = Annotated[str, Field(min_length=1, max_length=200), AfterValidator(_printable_name)]

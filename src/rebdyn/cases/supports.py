@@ -14,13 +14,13 @@ import math
 import tomllib
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
 from ..errors import InputError
 from ..units import to_si
-from .fields import Bool, Int, Q, Real, Strict, si, table_error
+from .fields import Bool, Int, Name, Q, Real, Strict, si, table_error, unique
 
 __all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
            "supported_rotor_from_case", "parse_modes_speeds", "supports_builtin_names",
@@ -98,17 +98,13 @@ class HousingTable(Strict):
     cyy: Q("damping", ge=0) = 0.0
 
 
-#: support names: printable, at most this long (they are data in a result, never NetCDF names)
-NAME_MAX = 200
-
-
 class SupportFields(Strict):
     """The fields a support has on any rotor: its bearing (exactly one of designation,
     file, table, definition or linear), clearance, centrifugal loads, cage angle, housing
     and defects. Rigid rotors place it at ``z`` (:class:`SupportTable`), flexible ones at
     a ``node`` (:class:`rebdyn.flexible.case.SupportTable`)."""
 
-    name: Annotated[str, Field(min_length=1, max_length=NAME_MAX)]
+    name: Name
     cage_angle: Q("angle", max_abs=ANGLE_MAX) = 0.0
     designation: str | None = None
     file: str | None = None
@@ -122,9 +118,6 @@ class SupportFields(Strict):
 
     @model_validator(mode="after")
     def _source(self):
-        if not self.name.isprintable() or self.name != self.name.strip():
-            raise table_error(f"name = {self.name!r} is invalid: a support name must be "
-                              "printable, without leading or trailing spaces")
         given = [n for n in ("designation", "file", "table", "definition", "linear")
                  if getattr(self, n) is not None]
         if len(given) != 1:
@@ -245,6 +238,15 @@ class SupportsCase(Strict):
     def _not_empty(self):
         if not self.supports:
             raise InputError("supports = [] is invalid: list at least one [[supports]] table")
+        unique(self.supports, "name", "supports", "each support needs its own name")
+        if self.model.dofs != "all":  # an axial load the DOF set would leave out
+            given = [("loads.fz", self.loads.fz)] + [
+                (f"loads.points[{j}].fz", p.fz) for j, p in enumerate(self.loads.points)]
+            for key, value in given:
+                if si(value, "force", key) != 0.0:
+                    raise InputError(f"{key} = {value!r} is invalid with model.dofs = "
+                                     f"{self.model.dofs!r}: an axial load needs model.dofs = "
+                                     "'all'")
         return self
 
 

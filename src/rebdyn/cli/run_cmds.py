@@ -189,8 +189,28 @@ def _run_flexible(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
         raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
     from ..flexible.cli import run_flexible
 
-    run_flexible(case, extra, out, json_out, quiet, simulate_run=True)
+    run_flexible(case, _flexible_overrides(extra), out, json_out, quiet, simulate_run=True)
     return True
+
+
+#: the run flags' keys in a flexible case's [run] table (--duration is run.t_end)
+_FLEXIBLE_RUN_KEYS = {"run.duration": "run.t_end", "run.decimate": "run.every"}
+
+
+def _flexible_overrides(extra: list[str]) -> list[str]:
+    """The overrides of ``rebdyn run``'s flags in a flexible case's keys: ``--duration`` sets
+    ``run.t_end`` and ``--decimate`` ``run.every``; a flag the flexible run has no key for is
+    refused in one line."""
+    out = []
+    for item in extra:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if key == "run.transient":
+            raise InputError(f"--transient / run.transient = {value!r} is invalid with a flexible "
+                             "case: its run saves from t = 0 (docs/flexible.md)")
+        out.append(f"{_FLEXIBLE_RUN_KEYS[key]}{sep}{value}" if key in _FLEXIBLE_RUN_KEYS
+                   else item)
+    return out
 
 
 def _run_supports(case, extra, dt_s, out, csv, json_out, quiet) -> bool:

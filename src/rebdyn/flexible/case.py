@@ -32,7 +32,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
-from ..cases.fields import Bool, Int, Q, Real, Strict, si, table_error
+from ..cases.fields import Bool, Int, Q, Real, Strict, si, table_error, unique
 from ..cases.supports import ANGLE_MAX, ModesTable, SupportFields
 from ..errors import InputError
 
@@ -129,11 +129,18 @@ class FlexibleCase(Strict):
     run: RunTable = RunTable()
     modes: ModesTable = ModesTable()
 
+    @model_validator(mode="after")
+    def _distinct(self):
+        unique(self.supports, "name", "supports", "each support needs its own name")
+        unique(self.supports, "node", "supports", "one support per node")
+        return self
+
 
 def is_flexible_mapping(data: dict) -> bool:
     """True for a case whose ``[rotor]`` is a ROSS file or shaft segments."""
-    rotor = data.get("rotor")
-    return isinstance(rotor, dict) and ("ross" in rotor or "segments" in rotor)
+    from ..cases.builtins import case_kind
+
+    return case_kind(data) == "flexible"
 
 
 def is_flexible_case(spec: str) -> bool:
@@ -169,7 +176,8 @@ def read_flexible_case(spec: str, overrides: list[str] | None = None):
     else:
         data = read_toml(spec, "case file")
         base, where = Path(spec).resolve().parent, str(spec)
-    if not is_flexible_mapping(data):
+    rotor = data.get("rotor")
+    if not (isinstance(rotor, dict) and ("ross" in rotor or "segments" in rotor)):
         raise InputError(f"{where}: [rotor] has neither 'ross' nor 'segments': a flexible case "
                          "names a ROSS rotor file or shaft segments")
     data = apply_overrides(data, overrides)

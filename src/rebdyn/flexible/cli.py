@@ -74,7 +74,7 @@ def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
     """``rebdyn flexible`` (and ``rebdyn run`` of a flexible case): the frequencies, and
     with ``simulate_run`` the time response written to ``out`` (kept elsewhere when the
     write fails, as every run's result)."""
-    from ..atomic import atomic_path, check_destination, write_or_keep
+    from ..atomic import check_destination, write_or_keep
     from ..cli.common import print_json
     from .response import simulate
 
@@ -87,11 +87,9 @@ def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
         info["dt"] = ds.attrs["dt"]
         info["steps"] = int(round(kw["t_end"] / ds.attrs["dt"]))
         if out is not None:
-            def save(path):
-                with atomic_path(path, suffix=".nc.part") as tmp:
-                    ds.to_netcdf(tmp)
+            from ..io import save_dataset
 
-            write_or_keep(save, out, "--out")
+            write_or_keep(lambda p: save_dataset(ds, p), out, "--out")
             info["out"] = str(out)
     if json_out:
         print_json(info)
