@@ -237,7 +237,8 @@ def test_valid_mutants_run_for_real(name, tmp_path):
             break
         f = tmp_path / "probe.toml"
         f.write_text(text, encoding="utf-8", errors="surrogatepass")
-        if _cli(["case", "check", str(f)])[0] == 0:
+        rc, out, _, _ = _cli(["case", "check", str(f)])
+        if rc == 0 and "not for rebdyn run" not in out:
             runs.append((label, text))
     for k, (label, text) in enumerate(runs):
         f = tmp_path / f"r{k}.toml"
