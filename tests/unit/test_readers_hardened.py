@@ -172,3 +172,10 @@ def test_a_failed_write_keeps_a_supports_result(tmp_path, monkeypatch):
     kept = list(tmp_path.glob("rebdyn-unsaved-*"))
     assert rc != 0 and len(err.splitlines()) == 1 and "kept in" in err, err
     assert len(kept) == 1 and rio.load_dataset(kept[0])["Fb"].size > 0
+
+
+@pytest.mark.parametrize("name", [TB, FLEX])
+def test_a_campbell_diagram_of_a_hundred_million_speeds_is_refused(name, tmp_path):
+    """The size guard of `rebdyn modes` (an eigenvalue problem a speed), before any work."""
+    f = _case(tmp_path, name, (("modes", "speeds"), "0:15000:100000000"))
+    _refused(["modes", f], "modes.speeds = '0:15000:100000000'", "more than 10000")

@@ -509,6 +509,9 @@ def supported_rotor_from_case(case, base: Path | None = None, dofs: str | None =
                           alpha=case.damping.si("alpha"), beta=case.damping.si("beta"))
 
 
+#: the most speeds of a Campbell diagram (rebdyn modes): an eigenvalue problem each
+MAX_MODE_SPEEDS = 10_000
+
 SPEEDS_HELP = "'START:STOP:COUNT' in rpm (e.g. '0:20000:41') or a list of speeds"
 
 
@@ -527,8 +530,14 @@ def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
         if not (0 <= a < b and n >= 2 and math.isfinite(b)):
             raise InputError(f"{key} = {spec!r} is invalid: need 0 <= START < STOP and "
                              f"COUNT >= 2 ({SPEEDS_HELP})")
+        if n > MAX_MODE_SPEEDS:
+            raise InputError(f"{key} = {spec!r} is invalid: COUNT = {n} is more than "
+                             f"{MAX_MODE_SPEEDS} speeds (an eigenvalue problem each)")
         return list(np.linspace(a, b, n) * math.pi / 30.0)
     if isinstance(spec, list | tuple) and spec:
+        if len(spec) > MAX_MODE_SPEEDS:
+            raise InputError(f"{key} is invalid: {len(spec)} speeds is more than "
+                             f"{MAX_MODE_SPEEDS} (an eigenvalue problem each)")
         out = [to_si(v, "angular_velocity", key) for v in spec]
         if any(not (w >= 0) for w in out):
             raise InputError(f"{key} = {spec!r} is invalid: every speed must be >= 0")

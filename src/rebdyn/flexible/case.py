@@ -221,6 +221,10 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
     from .system import FlexibleSystem, FlexSupport, FlexUnbalance
 
     rotor = _rotor(case.rotor, base)
+    if len(rotor.nodes) > MAX_ELEMENTS + 1:  # a ROSS file: its matrices are dense
+        raise InputError(f"rotor.ross = {case.rotor.ross!r} is invalid: its {len(rotor.nodes)} "
+                         f"nodes are more than {MAX_ELEMENTS + 1} (dense matrices of 4 DOFs "
+                         "a node)")
     for i, d in enumerate(case.rotor.disks):
         rotor.check_node(d.node, f"rotor.disks[{i}].node")
     speed = si(case.run.speed, "angular_velocity", "run.speed")
