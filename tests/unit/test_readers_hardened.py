@@ -96,7 +96,13 @@ BAD = [
     (FLEX, [(("supports", 1, "node"), 1)], ["supports[1].node = 1", "one support per node"]),
     (FLEX, [(("loads", "gravity"), "no")], ["loads.gravity = 'no'", "true or false"]),
     (FLEX, [(("rotor", "segments"), None)], ["neither 'ross' nor 'segments'"]),
+    (FLEX, [(("rotor", "elements"), 400)], ["rotor", "400 elements", "more than 1000"]),
+    (FLEX, [(("run", "every"), True)], ["run.every = true", "integer"]),
+    (FLEX, [(("supports", 0, "cage_angle"), "1e9 deg")],
+     ["supports[0].cage_angle = '1e9 deg'", "360 deg"]),
 ]
+BAD.append((TB, [(("rotor", "shaft"), None), (("rotor", "disks"), None),
+                 (("rotor", "mass"), 1e200)], ["rotor.mass = 1e+200", "1e+100"]))
 
 
 @pytest.mark.parametrize("name,changes,words", BAD,
@@ -151,9 +157,11 @@ def test_support_names_round_trip_through_netcdf(names, tmp_path):
     assert support_record(ds, "contact_angle", names[0]) == catalogue.get("6205").contact_angle
 
 
-def test_a_failed_write_keeps_a_supports_result(tmp_path, monkeypatch):
+@pytest.mark.parametrize("name", [FAULT, FLEX])
+def test_a_failed_write_keeps_the_result(name, tmp_path, monkeypatch):
     """The NetCDF library refusing the file after the run (not an OSError) keeps the
-    result in rebdyn-unsaved-..., as a single-bearing run does."""
+    result in rebdyn-unsaved-..., as a single-bearing run does, for a supports and a
+    flexible run."""
     import rebdyn.io as rio
 
     real = rio.save_dataset
@@ -166,12 +174,14 @@ def test_a_failed_write_keeps_a_supports_result(tmp_path, monkeypatch):
 
     monkeypatch.setattr(rio, "save_dataset", failing)
     monkeypatch.chdir(tmp_path)
-    f = _case(tmp_path, FAULT)
-    rc, _, err, _ = _cli(["run", f, "--duration", "0.002 s", "--transient", "0 s",
-                          "--quiet", "--out", str(target)])
+    f = _case(tmp_path, name)
+    flags = ["--duration", "0.002 s"] + (["--transient", "0 s"] if name == FAULT else [])
+    rc, _, err, _ = _cli(["run", f, *flags, "--quiet", "--out", str(target)])
     kept = list(tmp_path.glob("rebdyn-unsaved-*"))
     assert rc != 0 and len(err.splitlines()) == 1 and "kept in" in err, err
-    assert len(kept) == 1 and rio.load_dataset(kept[0])["Fb"].size > 0
+    assert len(kept) == 1
+    ds = rio.load_dataset(kept[0])
+    assert ds["Fb" if name == FAULT else "bearing_fx"].size > 0
 
 
 @pytest.mark.parametrize("name", [TB, FLEX])
