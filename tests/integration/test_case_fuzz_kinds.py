@@ -18,6 +18,7 @@ import io
 import json
 import math
 import random
+import re
 import signal
 import tomllib
 import warnings
@@ -43,6 +44,10 @@ TINY = [1e-300, "1e-300 kg", "1e-120 mm", "1e-9 rpm", 5e-324]
 UNICODE = ["∞", "５ kN", "3 µm", "é", "😀 N", "\u202e5 um", "3\u00a0kN", "−5 um",
            "drive/end", "a ", "x" * 300]
 NAN = [math.nan, "nan um", "nan", math.inf, -math.inf, "inf N"]
+
+#: a quantity written with a speed, angle or length unit
+BARE = re.compile(r"^\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*(rpm|deg|mm|um|m)\s*$")
+SINGLE = {"balanced-rotor"}
 
 #: messages about the run as a whole, which name the keys that decide it (not
 #: necessarily the mutated one: a huge speed makes run.duration save too much)
@@ -87,17 +92,21 @@ def _negate(v):
 
 
 def mutants(name: str, rng: random.Random, n: int):
-    """(description, mutated path or None, TOML text) of n mutants of a built-in case."""
+    """(description, mutated path or None, TOML text, rule) of n mutants of a built-in
+    case; rule: "refused" (it must be refused), "same" (it must be refused or be the same
+    case as the built-in one: the same `case check` line) or None (either way)."""
     text = all_builtin_text(name)
     base = tomllib.loads(text)
     leaves = [(p, v) for p, v in _leaves(base) if p[0] != "case"]
     kinds = ["remove", "type", "unit", "huge", "tiny", "negative", "unicode", "nan",
-             "truncate", "garbage", "rename", "duplicate"]
+             "truncate", "garbage", "rename", "duplicate", "quoted", "bare"]
+    quoted = [(p, v) for p, v in leaves if isinstance(v, bool | int)]
+    bare = [(p, v) for p, v in leaves if isinstance(v, str) and BARE.match(v)]
     for i in range(n):
         kind = kinds[i % len(kinds)]
         if kind == "truncate":
             cut = rng.randrange(1, len(text))
-            yield f"truncated at {cut}", None, text[:cut]
+            yield f"truncated at {cut}", None, text[:cut], None
             continue
         if kind == "garbage":
             lines = text.splitlines()
@@ -105,12 +114,29 @@ def mutants(name: str, rng: random.Random, n: int):
             junk = rng.choice(["= 3", "[rotor", "x = ", "[[loads]]", "a.b = 'c'", "\x00",
                                "[speed]", '"unterminated', "[[supports]]"])
             lines.insert(at, junk)
-            yield f"line {at} inserted: {junk!r}", None, "\n".join(lines)
+            yield f"line {at} inserted: {junk!r}", None, "\n".join(lines), None
             continue
         data = copy.deepcopy(base)
+        if kind == "quoted" and quoted:
+            # an integer or a boolean in quotes: the readers are strict, "256" is no integer
+            path, old = rng.choice(quoted)
+            _set(data, path, str(old).lower())
+            yield (f"{'.'.join(map(str, path))} = {str(old).lower()!r} (quoted)", path,
+                   tomli_w.dumps(data), "refused" if name not in SINGLE else None)
+            continue
+        if kind == "bare" and bare:
+            # a speed, an angle or a length without its unit: rpm and degrees are what a
+            # bare number means (the same case), a bare length is refused
+            path, old = rng.choice(bare)
+            number, unit = BARE.match(old).groups()
+            _set(data, path, float(number))
+            same = unit in ("rpm", "deg") or float(number) == 0.0
+            yield (f"{'.'.join(map(str, path))} = {number} (bare {unit})", path,
+                   tomli_w.dumps(data), "same" if same else "refused")
+            continue
         if kind == "duplicate" and isinstance(data.get("supports"), list):
             data["supports"].append(copy.deepcopy(data["supports"][-1]))
-            yield "the last support repeated", ("supports",), tomli_w.dumps(data)
+            yield "the last support repeated", ("supports",), tomli_w.dumps(data), "refused"
             continue
         path, old = rng.choice(leaves)
         if kind in ("remove", "duplicate"):
@@ -127,7 +153,7 @@ def mutants(name: str, rng: random.Random, n: int):
         _set(data, path, new)
         what = "removed" if new is _REMOVE else f"= {new!r}"
         shown = ".".join(str(p) for p in path)
-        yield f"{shown} {what} ({kind})", path, tomli_w.dumps(data)
+        yield f"{shown} {what} ({kind})", path, tomli_w.dumps(data), None
 
 
 def _stop(*args, **kwargs):
@@ -186,9 +212,14 @@ def stopped(monkeypatch):
 def test_mutated_case_files_of_every_kind(name, tmp_path, stopped):
     rng = random.Random(f"{SEED}-{name}")
     outcomes = {"valid": 0, "refused": 0}
+    f0 = tmp_path / "built-in.toml"
+    f0.write_text(all_builtin_text(name), encoding="utf-8")
+    rc0, plain, _, _ = _cli(["case", "check", str(f0)])
+    assert rc0 == 0, plain
+    plain = plain.replace(str(f0), "CASE")
     old = signal.signal(signal.SIGALRM, _alarm)
     try:
-        for k, (label, path, text) in enumerate(mutants(name, rng, N_MUTANTS)):
+        for k, (label, path, text, rule) in enumerate(mutants(name, rng, N_MUTANTS)):
             f = tmp_path / f"m{k:03d}.toml"
             f.write_text(text, encoding="utf-8", errors="surrogatepass")
             label = f"{name} mutant {k}: {label}"
@@ -199,6 +230,10 @@ def test_mutated_case_files_of_every_kind(name, tmp_path, stopped):
             finally:
                 signal.alarm(0)
             if rc_c == 0:
+                assert rule != "refused", f"{label}: accepted ({out_c.strip()!r})"
+                if rule == "same":
+                    assert out_c.replace(str(f), "CASE") == plain, (
+                        f"{label}: not the built-in case: {out_c!r} / {plain!r}")
                 assert not w_c and err_c == "", f"{label}: check said {err_c!r} {w_c}"
                 assert "valid" in out_c
                 if "not for rebdyn run" in out_c:  # a case for rebdyn modes, says check
@@ -232,7 +267,7 @@ def test_valid_mutants_run_for_real(name, tmp_path):
     finite numbers (a mutant the checks pass is a case the run can do)."""
     rng = random.Random(f"{SEED}-{name}")
     runs = [(f"{name} as built in", all_builtin_text(name))]
-    for label, _, text in mutants(name, rng, N_MUTANTS):
+    for label, _, text, _ in mutants(name, rng, N_MUTANTS):
         if len(runs) > N_FULL_RUNS:
             break
         f = tmp_path / "probe.toml"

@@ -413,7 +413,7 @@ def _bearing(i: int, t: SupportFields, base, speed: float, dofs: str | None = No
         for j, d in enumerate(t.defects):
             at = f"{k}.defects[{j}]"
             try:
-                found.append(DefectSection.model_validate(d).to_defect())
+                found.append(DefectSection.model_validate(d, strict=True).to_defect())
             except ValidationError as exc:
                 from .fields import one_line
 
