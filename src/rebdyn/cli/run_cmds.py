@@ -206,8 +206,8 @@ def _flexible_overrides(extra: list[str]) -> list[str]:
         key, sep, value = item.partition("=")
         key = key.strip()
         if key == "run.transient":
-            raise InputError(f"--transient / run.transient = {value!r} is invalid with a flexible "
-                             "case: its run saves from t = 0 (docs/flexible.md)")
+            raise InputError(f"--transient / run.transient = {value.strip()} is invalid with a "
+                             "flexible case: its run saves from t = 0 (docs/flexible.md)")
         out.append(f"{_FLEXIBLE_RUN_KEYS[key]}{sep}{value}" if key in _FLEXIBLE_RUN_KEYS
                    else item)
     return out
