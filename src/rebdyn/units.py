@@ -21,7 +21,7 @@ import math
 
 from .errors import InputError
 
-__all__ = ["to_si", "quantity", "explicit", "bare_number", "shown", "DIMENSIONS", "BARE"]
+__all__ = ["to_si", "quantity", "explicit", "bare_number", "shown", "rpm", "DIMENSIONS", "BARE"]
 
 #: Names of the physical dimensions accepted by :func:`to_si`, with SI unit.
 DIMENSIONS = {
@@ -37,8 +37,12 @@ DIMENSIONS = {
     "time": "s",
     "time_step": "s",
     "frequency": "Hz",
+    "rate": "1/s",
     "dimensionless": "",
     "stiffness": "N/m",
+    "damping": "N*s/m",
+    "unbalance": "kg*m",
+    "acceleration": "m/s**2",
 }
 
 #: The bare-number rule (docs/cli.md): dimension -> (the unit a bare number is
@@ -56,13 +60,17 @@ BARE: dict[str, tuple[str | None, str]] = {
     "angular_velocity": ("rpm", "11000 rpm"),
     "time": ("s", "0.1 s"),
     "time_step": (None, "1 us"),
-    "frequency": ("Hz", "0.01 1/s"),
+    "frequency": ("Hz", "100 Hz"),
+    "rate": ("1/s", "0.01 1/s"),
     "dimensionless": ("", "0.5"),
     "stiffness": ("N/m", "1e8 N/m"),
+    "damping": ("N*s/m", "300 N*s/m"),
+    "unbalance": ("kg*m", "20 g*mm"),
+    "acceleration": ("m/s**2", "2 m/s^2"),
 }
 
 #: how a bare number's unit is written in a message and an explicit value
-_UNIT_TEXT = {"N*m": "N*m", "kg*m**2": "kg*m^2", "kg/m**3": "kg/m^3"}
+_UNIT_TEXT = {"N*m": "N*m", "kg*m**2": "kg*m^2", "kg/m**3": "kg/m^3", "m/s**2": "m/s^2"}
 
 
 @functools.lru_cache(maxsize=1)
@@ -90,15 +98,44 @@ def _string_si(text: str, dimension: str):
     try:
         if dimension == "dimensionless":
             return float(q.to("dimensionless").magnitude)
+        if dimension in _TURNS:
+            return _turns_si(q, dimension)
         return float(q.to(unit).magnitude)
     except Exception:
         return ("dimension", "dimensionless" if isinstance(q, int | float)
                 else str(q.dimensionality))
 
 
+#: the dimensions of a rate of turning: a shaft speed (SI rad/s) and a
+#: frequency (SI Hz, cycles per second)
+_TURNS = ("angular_velocity", "frequency")
+
+
+def _angle_power(q) -> float:
+    """The power of the angle in ``q``'s root units: 1 for ``rad/s``, ``rpm``,
+    ``deg/s``, ``turn/s``; 0 for ``Hz``, ``1/s``, ``kHz``, ``1/min``."""
+    return float(dict(q.to_root_units().unit_items()).get("radian", 0))
+
+
+def _turns_si(q, dimension: str) -> float:
+    """A speed or a frequency in SI by the turning rule (docs/cli.md): a unit
+    that carries an angle (rad/s, rpm, deg/s) is an angle per time; one that
+    does not (Hz, 1/s, kHz, 1/min) counts revolutions (cycles) per time, so
+    30 Hz = 1800 rpm = 188.5 rad/s as a speed and 1800 rpm = 30 Hz as a
+    frequency. pint alone takes Hz as 1/s = rad/s, 2 pi apart."""
+    power = _angle_power(q)
+    if power == 1:
+        w = float(q.to("rad/s").magnitude)
+        return w if dimension == "angular_velocity" else w / (2.0 * math.pi)
+    if power == 0:
+        f = float(q.to("1/s").magnitude)
+        return f * 2.0 * math.pi if dimension == "angular_velocity" else f
+    raise ValueError(f"an angle to the power {power:g}")
+
+
 def _what(dimension: str) -> str:
-    what = {"time_step": "time step", "dimensionless": "number",
-            "angular_velocity": "speed"}.get(
+    what = {"time_step": "time step", "dimensionless": "number", "damping": "damping coefficient",
+            "angular_velocity": "speed", "rate": "rate (1/time)"}.get(
         dimension, dimension.replace("_", " "))
     return ("an " if what[0] in "aeiou" else "a ") + what
 
@@ -253,6 +290,13 @@ def _bare_or_string(value, dimension, name, hint_unit, advice) -> float:
         # the same conversion as the string with its unit, to the last bit
         return _from_string(f"{x!r} {unit}", dimension, name)
     return x
+
+
+def rpm(value, name: str) -> float:
+    """A user's speed in rpm by the rule (a bare number is rpm, ``"30 Hz"`` is
+    1800): the ends of a ``START:STOP:COUNT`` range."""
+    w = quantity(value.strip() if isinstance(value, str) else value, "angular_velocity", name)
+    return float(f"{w * 30.0 / math.pi:.15g}")
 
 
 def explicit(value, dimension: str) -> str:

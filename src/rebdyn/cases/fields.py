@@ -105,7 +105,25 @@ def Q(dim: str, *, gt: float | None = None, ge: float | None = None,
             raise rule_error(f"it must lie within +-{_limit(max_abs, dim)}")
         return value
 
+    check.dimension = dim  # what a walk over the layouts (tests/unit/test_unit_walk.py) reads
     return Annotated[Any, AfterValidator(check)]
+
+
+def dimension_of(annotation, metadata=()) -> str | None:
+    """The dimension of a :func:`Q` type (``annotation``, or a field's ``metadata``), also
+    inside ``Q(...) | None``; None for any other type."""
+    import typing
+
+    for m in (*metadata, *getattr(annotation, "__metadata__", ())):
+        dim = getattr(getattr(m, "func", None), "dimension", None)
+        if dim is not None:
+            return dim
+    for a in typing.get_args(annotation):
+        if a is not type(None) and getattr(a, "__metadata__", None):
+            dim = dimension_of(a)
+            if dim is not None:
+                return dim
+    return None
 
 
 #: strict types: no string read as a number, no boolean as 1 or 0, no NaN

@@ -19,7 +19,6 @@ from typing import Any, Literal
 from pydantic import Field, ValidationError, model_validator
 
 from ..errors import InputError
-from ..units import to_si
 from .fields import Bool, Int, Name, Q, Real, Strict, si, table_error, unique
 
 __all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
@@ -167,7 +166,7 @@ class UnbalanceTable(Strict):
 
 
 class DampingTable(Strict):
-    alpha: Q("frequency", ge=0) = 0.0
+    alpha: Q("rate", ge=0) = 0.0  # a rate (1/s)
     beta: Q("time", ge=0) = 0.0
 
 
@@ -395,6 +394,8 @@ def _bearing(i: int, t: SupportFields, base, speed: float, dofs: str | None = No
     k = f"supports[{i}]"
     if t.linear is not None:
         return _linear(k, t, dofs)
+    if t.clearance is not None:  # by the unit rule, named as written (supports[1].clearance)
+        si(t.clearance, "length", f"{k}.clearance", hint_unit="um")
     try:
         section = BearingSection(designation=t.designation, file=t.file, table=t.table,
                                  definition=t.definition, clearance=t.clearance,
@@ -468,7 +469,7 @@ def build_supported_rotor(case: SupportsCase, base: Path | None = None, dofs: st
                                   si(p.angle, "angle", f"unbalance.planes[{j}].angle"))
                    for j, p in enumerate(case.unbalance.planes))
     return SupportedRotor(rotor, supports, loads, dofs, ends, planes,
-                          si(case.damping.alpha, "frequency", "damping.alpha"),
+                          si(case.damping.alpha, "rate", "damping.alpha"),
                           si(case.damping.beta, "time", "damping.beta"))
 
 
@@ -516,15 +517,23 @@ SPEEDS_HELP = "'START:STOP:COUNT' in rpm (e.g. '0:20000:41') or a list of speeds
 
 
 def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
-    """Speeds in rad/s from ``"0:20000:41"`` (rpm, START >= 0) or a list of values."""
+    """Speeds in rad/s from ``"0:20000:41"`` (rpm, START >= 0), a comma list
+    ``"0, 10000, 200 Hz"`` or a list of values (``[0, "3000 rpm"]``), each
+    value by the unit rule of docs/cli.md (:func:`rebdyn.units.quantity`: a
+    bare number is rpm, 30 Hz = 1800 rpm)."""
     import numpy as np
 
-    if isinstance(spec, str):
+    from ..units import rpm
+
+    if isinstance(spec, str) and ":" in spec:
         parts = spec.split(":")
         try:
-            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
             if len(parts) != 3:
                 raise ValueError
+            n = int(parts[2])
+            a, b = rpm(parts[0], key), rpm(parts[1], key)  # "30 Hz" is 1800 rpm
+        except InputError:
+            raise
         except (ValueError, IndexError):
             raise InputError(f"{key} = {spec!r} is invalid: use {SPEEDS_HELP}") from None
         if not (0 <= a < b and n >= 2 and math.isfinite(b)):
@@ -534,11 +543,16 @@ def parse_modes_speeds(spec, key: str = "modes.speeds") -> list[float]:
             raise InputError(f"{key} = {spec!r} is invalid: COUNT = {n} is more than "
                              f"{MAX_MODE_SPEEDS} speeds (an eigenvalue problem each)")
         return list(np.linspace(a, b, n) * math.pi / 30.0)
+    if isinstance(spec, str):  # a comma list, or one speed
+        spec = [v.strip() for v in spec.split(",")]
+        if not all(spec):
+            raise InputError(f"{key} = {', '.join(spec)!r} is invalid: an empty entry; use "
+                             f"{SPEEDS_HELP}")
     if isinstance(spec, list | tuple) and spec:
         if len(spec) > MAX_MODE_SPEEDS:
             raise InputError(f"{key} is invalid: {len(spec)} speeds is more than "
                              f"{MAX_MODE_SPEEDS} (an eigenvalue problem each)")
-        out = [to_si(v, "angular_velocity", key) for v in spec]
+        out = [si(v, "angular_velocity", key) for v in spec]
         if any(not (w >= 0) for w in out):
             raise InputError(f"{key} = {spec!r} is invalid: every speed must be >= 0")
         return out

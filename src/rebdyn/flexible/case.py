@@ -101,7 +101,7 @@ class UnbalanceTable(Strict):
 
 
 class DampingTable(Strict):
-    alpha: Q("frequency", ge=0) = 0.0
+    alpha: Q("rate", ge=0) = 0.0  # a rate (1/s)
     beta: Q("time", ge=0) = 0.0
     zeta: Real = Field(0.0, ge=0, lt=1)
 
@@ -244,7 +244,7 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
     cutoff = si(case.reduction.cutoff, "angular_velocity", "reduction.cutoff")
     d = case.damping
     return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
-                          alpha=si(d.alpha, "frequency", "damping.alpha"),
+                          alpha=si(d.alpha, "rate", "damping.alpha"),
                           beta=si(d.beta, "time", "damping.beta"), zeta=d.zeta)
 
 
