@@ -341,14 +341,20 @@ FLEXIBLE_KEYS = {
     "damping.beta": "time",
 }
 #: keys in tables the schema types as free mappings (their readers name them)
-_MAPPED = {"speed.shaft", "speed.end", "speed.ramp_time"} | {
-    k for k in SUPPORTS_KEYS if ".defects[0]." in k}
+_MAPPED = {k for k in SUPPORTS_KEYS if ".defects[0]." in k}
 
 
 def _quantity_fields(cls, prefix=""):
     """The keys of a pydantic layout whose values are quantities (a number or a unit
     string, or a list of them), lists of tables as ``key[0]``."""
+    import typing
+
     from pydantic import BaseModel
+
+    from rebdyn.cases.fields import dimension_of
+
+    def bare(t):  # Annotated[X, ...] -> X
+        return typing.get_args(t)[0] if getattr(t, "__metadata__", None) else t
 
     out = set()
     for name, field in cls.model_fields.items():
@@ -357,8 +363,10 @@ def _quantity_fields(cls, prefix=""):
         key = f"{prefix}{name}"
         lists = [a for a in args if getattr(a, "__origin__", None) is list]
         tables = [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
-        inner = [getattr(a, "__args__", (None,))[0] for a in lists]
-        if str in args and (float in args or lists):
+        inner = [bare(getattr(a, "__args__", (None,))[0]) for a in lists]
+        if dimension_of(t, field.metadata) is not None:
+            out.add(key)  # a quantity of rebdyn.cases.fields.Q
+        elif str in args and (float in args or lists):
             out.add(key)  # Num, or str | list[Num] (modes.speeds)
         elif tables:
             out |= _quantity_fields(tables[0], f"{key}.")
