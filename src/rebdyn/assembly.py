@@ -23,10 +23,12 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .bearings.averaging import DEFAULT_POINTS, cycle_tangent
+from .bearings.stiffness import cycle_average
 from .errors import ComputationError
 from .supports import GRAVITY, SupportedRotor
 
-__all__ = ["Layout", "Equilibrium", "static_equilibrium", "cycle_averaged_stiffness"]
+__all__ = ["Layout", "Equilibrium", "static_equilibrium", "cycle_averaged_stiffness",
+           "damping_stiffness"]
 
 _E = np.zeros((5, 2))
 _E[0, 0] = _E[1, 1] = 1.0
@@ -315,3 +317,23 @@ def cycle_averaged_stiffness(system: SupportedRotor, eq: Equilibrium | None = No
         out.append(cycle_tangent(model, W, float(s.cage_angle), points).stiffness)
     return out
 
+
+
+def damping_stiffness(system: SupportedRotor, eq: Equilibrium | None = None,
+                      points: int = 64) -> list[np.ndarray]:
+    """The K-bar of each support's Rayleigh term in a time run: the mean alternating
+    stiffness over ``points`` cage angles of one element-pass cycle
+    (:func:`rebdyn.bearings.stiffness.cycle_average`), as the single-bearing system's; a
+    damping model input (docs/supports.md), not the modal linearisation
+    (:func:`cycle_averaged_stiffness`, converged, about 0.3 s a support to compute)."""
+    eq = static_equilibrium(system) if eq is None else eq
+    out = []
+    for s, W in zip(system.supports, eq.reactions, strict=True):
+        if not s.rolling:
+            out.append(s.bearing.jacobian(np.zeros(5)))
+            continue
+        W = np.where(np.array(s.bearing.supported), W, 0.0)
+        # a defective bearing damps as its healthy self (docs/defects.md)
+        model = getattr(s.bearing, "healthy", None) or s.bearing
+        out.append(cycle_average(model, W, float(s.cage_angle), points).mean_alternating)
+    return out

@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit
 
 from . import equations as eqn
-from .assembly import Layout, cycle_averaged_stiffness, static_equilibrium
+from .assembly import Layout, damping_stiffness, static_equilibrium
 from .bearings.kernels import IP_FLAT, KIND_ROLLER, bearing_eval, roller_planar
 from .bearings.linear import KIND_LINEAR
 from .errors import InputError
@@ -70,7 +70,7 @@ def pack_dynamics(system: SupportedRotor, *, speed=(0.0, 0.0, 0.0), theta0: floa
 
     ``speed = (start, end, ramp_time)`` in rad/s and s (the law of
     :func:`rebdyn.equations.speed_state`); ``kbar`` the per-support stiffness of
-    the Rayleigh term (default :func:`rebdyn.assembly.cycle_averaged_stiffness`,
+    the Rayleigh term (default :func:`rebdyn.assembly.damping_stiffness`,
     needed only when ``beta > 0``).
     """
     if force not in FORCE_MODELS:
@@ -109,7 +109,7 @@ def pack_dynamics(system: SupportedRotor, *, speed=(0.0, 0.0, 0.0), theta0: floa
     if system.alpha:
         C += system.alpha * M
     if system.beta:
-        kb = cycle_averaged_stiffness(system) if kbar is None else kbar
+        kb = damping_stiffness(system) if kbar is None else kbar
         C += system.beta * (layout.assemble(list(kb)) + Kh)
     planes = np.array([[p.z, p.amount, p.angle] for p in system.unbalance],
                       dtype=float).reshape(-1, 3)

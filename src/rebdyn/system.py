@@ -25,7 +25,6 @@ from typing import NamedTuple
 import numpy as np
 
 from . import equations as eq
-from .bearings.averaging import DEFAULT_POINTS, cycle_tangent
 from .bearings.defects import check_defect_system, describe_defects
 from .bearings.model import BearingModel
 from .bearings.quasi_static import deflection_scale, static_equilibrium
@@ -236,9 +235,10 @@ def build_system(
     # a defective bearing: the damping's mean stiffness is the healthy bearing's
     healthy = getattr(bearing, "healthy", None) or bearing
     cycle = cycle_average(healthy, W, float(phi0), cycle_points)
-    # Kbar: the one linearisation of every command, at its own converged default point count
-    # (rebdyn.bearings.averaging; cycle_points sets the force tables and the secant mean)
-    kbar = np.diag(cycle_tangent(healthy, W, float(phi0), DEFAULT_POINTS).stiffness).copy()
+    # Kbar of the Rayleigh term: the mean alternating stiffness over the case's cycle_points
+    # (the damping model's input, docs/dynamics.md); the modal analyses use the converged
+    # cycle tangent (rebdyn.bearings.averaging), which costs ~0.3 s a build
+    kbar = np.diag(cycle.mean_alternating).copy()
     mdiag = np.array(rotor.mass_diagonal())
     damping = alpha * mdiag + beta * _rayleigh_diagonal(rayleigh_stiffness, kbar, cycle)
     u_static = static_equilibrium(bearing, W, float(phi0))

@@ -213,8 +213,16 @@ def _from_string(value, dimension: str, name: str) -> float:
         )
     if not math.isfinite(v):
         raise InputError(f"{_is(name, value)} invalid: it must be finite")
-    # drop the last-digit noise of unit conversion ("13 mm" -> 0.013, not 0.013000000000000001)
-    return float(f"{v:.15g}")
+    return snap(v)
+
+
+def snap(v: float) -> float:
+    """``v`` without the last-digit noise of a unit conversion ("13 mm" -> 0.013, not
+    0.013000000000000001): its 15-digit decimal when that is within 2 ulp of it, else
+    ``v`` itself, so that a value with no short decimal keeps every bit (90 deg is
+    pi / 2 exactly, not 1.5707963267949)."""
+    r = float(f"{v:.15g}")
+    return r if abs(r - v) <= 2.0 * math.ulp(v) else v
 
 
 def _suggest(x: float, unit: str, dimension: str) -> str:
@@ -296,7 +304,7 @@ def rpm(value, name: str) -> float:
     """A user's speed in rpm by the rule (a bare number is rpm, ``"30 Hz"`` is
     1800): the ends of a ``START:STOP:COUNT`` range."""
     w = quantity(value.strip() if isinstance(value, str) else value, "angular_velocity", name)
-    return float(f"{w * 30.0 / math.pi:.15g}")
+    return snap(w * 30.0 / math.pi)
 
 
 def explicit(value, dimension: str) -> str:

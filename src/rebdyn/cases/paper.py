@@ -51,11 +51,11 @@ class PaperInputs:
 def _in_unit(value, unit: str, dimension: str) -> float:
     """A case value in ``unit`` ("rpm" or "deg"), read as the case reader reads
     it (:func:`rebdyn.units.quantity`: a bare speed rpm, "30 Hz" = 1800 rpm)."""
-    from ..units import quantity
+    from ..units import quantity, snap
 
     si = quantity(value, dimension, unit)
     per_si = {"rpm": 30.0 / math.pi, "deg": 180.0 / math.pi}[unit]
-    return float(f"{si * per_si:.15g}")  # without the last-digit noise of the conversion
+    return snap(si * per_si)  # without the last-digit noise of the conversion
 
 
 @lru_cache(maxsize=1)
