@@ -48,7 +48,16 @@ def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_
 
 
 def diagnose_cmd(
-    result: str = typer.Argument(..., help="A NetCDF result of rebdyn run (RUN.nc)."),
+    result: str = typer.Argument(..., help="A NetCDF result of rebdyn run (RUN.nc) or a "
+                                 "measured record (.wav, .csv, .mat, .uff, .tdms)."),
+    channel: str = typer.Option(None, "--channel", help="The record's channel: its name, a "
+                                "glob pattern or a part of its name (default: the only one, "
+                                "else a drive-end accelerometer, e.g. X130_DE_time)."),
+    fs: str = typer.Option(None, "--fs", help="The record's sampling rate when the file does "
+                           "not say, e.g. 12kHz (a bare number: Hz)."),
+    units: str = typer.Option(None, "--units", help="The record's unit when the file does not "
+                              "say: g, m/s^2 (acceleration), mm/s (velocity) or um "
+                              "(displacement; both differentiated to acceleration)."),
     bearing: str = typer.Option(None, "--bearing", help="The support to diagnose, for a "
                                 "result with a support coordinate (default: the first)."),
     signal: str = typer.Option(None, "--signal", help="The variable to diagnose, NAME or "
@@ -66,9 +75,10 @@ def diagnose_cmd(
                              "envelope spectrum with markers (PNG/SVG/PDF)."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
 ) -> None:
-    """Envelope diagnosis of a bearing fault in a run's signal.
+    """Envelope diagnosis of a bearing fault in a run's signal or a measured record.
 
-    Example: rebdyn diagnose run.nc --plot diag.png
+    Examples: rebdyn diagnose run.nc --plot diag.png;
+    rebdyn diagnose 130.mat --fs 12kHz --units g --spec 6205
     """
     from ..diagnostics import characteristic_frequencies, diagnose_signal
     from ..diagnostics.dataset import run_bearing, run_signal, run_speed
@@ -79,8 +89,19 @@ def diagnose_cmd(
         from ..atomic import check_destination
 
         check_destination(plot, "--plot")
-    ds = load_dataset(result)
-    where = f"result '{result}'"
+    if _is_netcdf(result):
+        given = [k for k, v in (("--channel", channel), ("--fs", fs), ("--units", units)) if v]
+        if given:
+            raise InputError(f"{', '.join(given)} is invalid with the NetCDF result '{result}': "
+                             "it names the channel, rate or unit of a measured record")
+        ds = load_dataset(result)
+        where = f"result '{result}'"
+    else:
+        from ..diagnostics.records import read_record
+
+        ds = read_record(result, channel=channel, fs=flag_value(fs, "frequency", "--fs"),
+                         units=units)
+        where = f"record '{result}'"
     sig = run_signal(ds, signal=signal, support=bearing, where=where)
     geom = resolve_bearing(spec) if spec else run_bearing(ds, sig.support, where)
     omega = (flag_value(speed, "angular_velocity", "--speed") if speed
@@ -135,6 +156,14 @@ def diagnose_cmd(
     else:
         print("no line stands out of the noise floor")
     print(f"verdict: {d.verdict}  (rule: {rule_text()})")
+
+
+def _is_netcdf(path: str) -> bool:
+    from pathlib import Path
+
+    from ..diagnostics.records import SUFFIXES
+
+    return Path(path).suffix.lower() not in SUFFIXES
 
 
 def _band(text: str, fs: float) -> tuple[float, float]:
