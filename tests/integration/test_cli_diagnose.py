@@ -134,8 +134,9 @@ def test_diagnose_table_and_plot(runs, tmp_path):
     res = rebdyn("diagnose", runs["outer"], "--plot", str(png))
     assert res.returncode == 0, res.stderr
     assert "verdict: outer-race" in res.stdout
-    # BPFO 3.5992 fr: the 6205's free contact angle (that of its cage ratio)
-    assert "BPFO 107.80" in res.stdout and "rule:" in res.stdout
+    # BPFO 3.5848 fr: the catalogue convention for a deep-groove bearing, 0 deg
+    assert "BPFO 107.36" in res.stdout and "rule:" in res.stdout
+    assert "contact angle 0 deg (the catalogue convention" in res.stdout
     assert png.stat().st_size > 20000
 
 
@@ -192,18 +193,34 @@ def test_diagnose_bad_input(runs, tmp_path, cli):
 
 
 def test_bearing_frequencies_json(cli_json):
-    out = cli_json("bearing", "6205", "--frequencies", "--speed", "1797rpm")
+    """The CWRU table's multiples (BPFI 5.4152, BPFO 3.5848, FTF 0.39828, 2BSF 4.7135, at
+    0 deg) from the default (the catalogue convention) and from --contact-angle '0 deg';
+    the free contact angle of the 6205 (10.18 deg, that of its cage ratio) on request."""
     fr = 1797 / 60
-    # the free contact angle of the 6205 (10.18 deg, the one of its cage ratio), not the
-    # CWRU table's 0 deg (BPFI 5.4152, BPFO 3.5848, FTF 0.39828, 2BSF 4.7135: docs)
+    out = cli_json("bearing", "6205", "--frequencies", "--speed", "1797rpm")
+    zero = cli_json("bearing", "6205", "--frequencies", "--speed", "1797rpm",
+                    "--contact-angle", "0 deg")
+    for o in (out, zero):
+        assert o["contact_angle"] == 0.0
+        assert o["bpfi"] == pytest.approx(5.4152 * fr, rel=1e-4)
+        assert o["bpfo"] == pytest.approx(3.5848 * fr, rel=1e-4)
+        assert o["ftf"] == pytest.approx(0.39828 * fr, rel=1e-4)
+        assert 2 * o["bsf"] == pytest.approx(4.7135 * fr, rel=1e-4)
+    assert "catalogue convention" in out["contact_angle_reason"]
+    assert zero["contact_angle_reason"] == "given by --contact-angle"
     b = catalogue.get("6205")
-    assert out["contact_angle"] == pytest.approx(b.contact_angle, rel=1e-12)
-    assert out["ftf"] == pytest.approx(b.cage_ratio() * fr, rel=1e-12)
-    assert out["bpfo"] == pytest.approx(3.59919 * fr, rel=1e-5)
-    assert out["bpfi"] == pytest.approx(5.40081 * fr, rel=1e-5)
-    assert 2 * out["bsf"] == pytest.approx(4.71985 * fr, rel=1e-5)
+    free = cli_json("bearing", "6205", "--frequencies", "--speed", "1797rpm",
+                    "--contact-angle", f"{b.contact_angle!r} rad")
+    assert free["contact_angle"] == pytest.approx(b.contact_angle, rel=1e-12)
+    assert free["ftf"] == pytest.approx(b.cage_ratio() * fr, rel=1e-12)
+    assert free["bpfo"] == pytest.approx(3.59919 * fr, rel=1e-5)
+    assert free["bpfi"] == pytest.approx(5.40081 * fr, rel=1e-5)
+    assert 2 * free["bsf"] == pytest.approx(4.71985 * fr, rel=1e-5)
     bare = cli_json("bearing", "6205", "--frequencies", "--speed", "1797")
     assert bare["bpfo"] == out["bpfo"]
+    ac = cli_json("bearing", "7205 B", "--frequencies", "--speed", "1797")
+    assert ac["contact_angle"] == pytest.approx(catalogue.get("7205 B").contact_angle)
+    assert "nominal" in ac["contact_angle_reason"]
 
 
 def test_bearing_frequencies_table_and_errors(cli):

@@ -93,3 +93,51 @@ def test_diagnose_records_bad_input(cwru, tmp_path, cli):
     nc = tmp_path / "x.nc"
     nc.write_bytes(b"")
     assert_one_line_error(cli("diagnose", str(nc), "--fs", "12kHz"), "NetCDF")
+
+
+def _bench(kind, **kw):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from bearing_signals import record
+
+    return record(kind, **kw)
+
+
+def test_diagnose_with_a_tachometer_and_a_varying_speed(tmp_path, cli):
+    """+-5 % speed swing, inner race, tachometer 1 pulse a revolution: the speed from
+    the pulses, the record order-tracked, the verdict right."""
+    x, tach, _ = _bench("inner", snr_db=0.0, fluctuation=0.05, seed=3, tach_ppr=1)
+    p = tmp_path / "r.csv"
+    np.savetxt(p, np.column_stack([np.arange(x.size) / FS, x, tach]),
+               header="time [s],acc [g],tach [V]", delimiter=",", comments="")
+    res = cli("diagnose", str(p), "--channel", "acc", "--tach", "tach", "--ppr", "1",
+              "--spec", "6205", "--contact-angle", "0", "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["verdict"] == "inner-race"
+    assert "order-tracked" in out["signal"]
+    # the mean of 1797 (1 + 0.05 sin(pi t)) rpm over the 1 s record
+    assert out["speed_estimate"]["rpm"] == pytest.approx(1797.0 * (1 + 0.1 / math.pi),
+                                                         rel=2e-3)
+    assert_one_line_error(cli("diagnose", str(p), "--channel", "acc", "--tach", "tach",
+                              "--spec", "6205"), "--ppr")
+    assert_one_line_error(cli("diagnose", str(p), "--channel", "acc", "--tach", "tach",
+                              "--ppr", "1", "--spec", "6205", "--speed", "~1500rpm"),
+                          "outside")
+
+
+def test_diagnose_estimates_the_speed_in_a_window(tmp_path, cli):
+    x, _, _ = _bench("outer", snr_db=0.0, rpm=1772.0, seed=4, depth=0.0)
+    p = tmp_path / "r.csv"
+    np.savetxt(p, x, header="acc [g]", comments="")
+    res = cli("diagnose", str(p), "--fs", "12kHz", "--spec", "6205", "--speed", "~1797rpm",
+              "--contact-angle", "0", "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    est = out["speed_estimate"]
+    assert abs(est["rpm"] - 1772.0) <= 4 * est["uncertainty_rpm"]
+    assert out["verdict"] == "outer-race"
+    assert_one_line_error(cli("diagnose", str(p), "--fs", "12kHz", "--spec", "6205",
+                              "--speed", "1800:1900rpm"), "edge of the window")

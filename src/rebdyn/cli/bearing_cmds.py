@@ -83,6 +83,10 @@ def bearing_cmd(
         False, "--frequencies", help="Print the characteristic defect frequencies FTF, BPFO, "
         "BPFI, BSF and 2xBSF at --speed instead (docs/diagnostics.md)."
     ),
+    contact_angle: str = typer.Option(
+        None, "--contact-angle", help="With --frequencies: the contact angle, e.g. '0 deg' (a "
+        "bare number: degrees; default: the catalogue convention, 0 for deep-groove and "
+        "roller bearings, the nominal angle for angular-contact)."),
     ross: str = typer.Option(None, "--ross", help="Write the bearing linearised under the load "
                              "as a ROSS BearingElement TOML (node 0; docs/flexible.md)."),
 ) -> None:
@@ -98,7 +102,8 @@ def bearing_cmd(
 
         print_frequencies(spec, speed, clearance, json_out, quiet,
                           {"--fx": fx, "--fy": fy, "--fz": fz, "--mx": mx, "--my": my,
-                           "--cage-angle": cage_angle, "--plot": plot})
+                           "--cage-angle": cage_angle, "--plot": plot},
+                          contact_angle)
         return
     if plot:
         from ..atomic import check_destination

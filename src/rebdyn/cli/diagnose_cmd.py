@@ -7,15 +7,29 @@ import math
 import typer
 
 from ..errors import InputError
-from .common import flag_value, print_json, resolve_bearing
+from .common import angle_deg, flag_value, print_json, resolve_bearing
 
 _NAMES = (("ftf", "FTF", "cage"), ("bpfo", "BPFO", "outer-race ball pass"),
           ("bpfi", "BPFI", "inner-race ball pass"), ("bsf", "BSF", "element spin"),
           ("bsf2", "2xBSF", "element defect (both races)"))
 
 
+def contact_angle_of(geom, text: str | None, default=None) -> tuple[float, str]:
+    """The contact angle (rad) for the frequencies and the reason: ``--contact-angle``,
+    else ``default`` (angle, reason) when given, else the catalogue convention."""
+    from ..diagnostics.frequencies import catalogue_contact_angle
+
+    if text is not None:
+        a = angle_deg(text, "--contact-angle", 0.0)
+        if not 0 <= a < math.pi / 2:
+            raise InputError(f"--contact-angle {text!r} is invalid: it must be from 0 to below "
+                             "90 deg")
+        return a, "given by --contact-angle"
+    return default if default is not None else catalogue_contact_angle(geom)
+
+
 def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_out: bool,
-                      quiet: bool, others: dict) -> None:
+                      quiet: bool, others: dict, contact_angle: str | None = None) -> None:
     """``rebdyn bearing SPEC --frequencies --speed S``: Eqs. D1-D4 as a table or JSON."""
     from ..diagnostics import characteristic_frequencies
 
@@ -30,17 +44,18 @@ def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_
     if not omega > 0:
         raise InputError(f"--speed {speed!r} is invalid with --frequencies: it must be > 0")
     b = resolve_bearing(spec, flag_value(clearance, "length", "--clearance"))
-    f = characteristic_frequencies(b, omega)
+    alpha, why = contact_angle_of(b, contact_angle)
+    f = characteristic_frequencies(b, omega, alpha)
     if json_out:
         print_json({"designation": b.designation, "type": b.type, "speed": omega,
-                    **f.to_dict(), "multiples": f.multiples()})
+                    **f.to_dict(), "contact_angle_reason": why, "multiples": f.multiples()})
         return
     if quiet:
         return
     mult = f.multiples()
     print(f"{b.designation} ({b.type}): Z = {b.elements}, d = {b.element_diameter * 1e3:g} mm, "
-          f"D = {b.pitch_diameter * 1e3:g} mm, contact angle {math.degrees(f.contact_angle):g} "
-          "deg")
+          f"D = {b.pitch_diameter * 1e3:g} mm")
+    print(f"contact angle {math.degrees(f.contact_angle):g} deg: {why}")
     print(f"shaft {f.shaft * 60:.6g} rpm = {f.shaft:.6g} Hz (inner ring turning, outer fixed)")
     print(f"{'':<7}{'Hz':>10}{'x shaft':>10}  meaning")
     for key, label, meaning in _NAMES:
@@ -66,7 +81,16 @@ def diagnose_cmd(
     spec: str = typer.Option(None, "--spec", help="The bearing's geometry, a designation or a "
                              "TOML bearing file (default: the one the result records)."),
     speed: str = typer.Option(None, "--speed", help="Shaft speed, e.g. 1797rpm (default: the "
-                              "result's; a bare number: rpm)."),
+                              "result's or record's; a bare number: rpm); ~1800rpm or "
+                              "1700:1850rpm: estimated within that window from the 1x line "
+                              "and its harmonics."),
+    tach: str = typer.Option(None, "--tach", help="A record's tachometer channel: the speed "
+                             "from its pulses (with --ppr); a varying speed is order-tracked."),
+    ppr: int = typer.Option(None, "--ppr", help="Tachometer pulses per revolution."),
+    contact_angle: str = typer.Option(None, "--contact-angle", help="The contact angle of the "
+                                      "frequencies, e.g. '0 deg' (default: the run's recorded "
+                                      "angle, else the catalogue convention: 0 for deep-groove "
+                                      "and roller bearings, the nominal for angular-contact)."),
     band: str = typer.Option(None, "--band", help="Demodulation band 'LOW:HIGH' in Hz instead "
                              "of the kurtogram's."),
     prewhiten: str = typer.Option("auto", "--prewhiten", help="Cepstrum pre-whitening: on, "
@@ -81,8 +105,8 @@ def diagnose_cmd(
     rebdyn diagnose 130.mat --fs 12kHz --units g --spec 6205
     """
     from ..diagnostics import characteristic_frequencies, diagnose_signal
-    from ..diagnostics.dataset import run_bearing, run_signal, run_speed
-    from ..diagnostics.verdict import HARMONICS, min_bandwidth, rule_text
+    from ..diagnostics.dataset import run_bearing, run_signal
+    from ..diagnostics.verdict import HARMONICS, min_bandwidth, rule_text, tolerance_for
     from ..io import load_dataset
 
     if plot:
@@ -100,18 +124,17 @@ def diagnose_cmd(
         from ..diagnostics.records import read_record
 
         ds = read_record(result, channel=channel, fs=flag_value(fs, "frequency", "--fs"),
-                         units=units)
+                         units=units, tach=tach)
         where = f"record '{result}'"
     sig = run_signal(ds, signal=signal, support=bearing, where=where)
     geom = resolve_bearing(spec) if spec else run_bearing(ds, sig.support, where)
-    omega = (flag_value(speed, "angular_velocity", "--speed") if speed
-             else run_speed(ds, where))
-    if not omega > 0:
-        raise InputError(f"--speed {speed!r} is invalid: it must be > 0")
+    est, sig = _speed(ds, sig, speed, tach, ppr, where)
+    omega = 2 * math.pi * est.hz
     # the contact angle of the simulated bearing's cage ratio when the run records it
     alpha = None if spec or sig.support is None else ds.attrs.get(f"contact_angle_{sig.support}")
-    freqs = characteristic_frequencies(geom, omega,
-                                       None if alpha is None else float(alpha))
+    alpha, why = contact_angle_of(geom, contact_angle, None if alpha is None else (
+        float(alpha), f"the run's recorded angle at support {sig.support}"))
+    freqs = characteristic_frequencies(geom, omega, alpha)
     need = min_bandwidth(freqs)
     if sig.fs / 4 < need:
         raise InputError(f"the sampling rate of {where}, {sig.fs:.6g} Hz, is too low: the band "
@@ -127,20 +150,24 @@ def diagnose_cmd(
     modes = {"on": True, "off": False, "auto": "auto"}
     if prewhiten not in modes:
         raise InputError(f"--prewhiten {prewhiten!r} is invalid: it must be on, off or auto")
-    d = diagnose_signal(sig.x, sig.fs, freqs, prewhiten=modes[prewhiten], band=fixed)
+    d = diagnose_signal(sig.x, sig.fs, freqs, prewhiten=modes[prewhiten], band=fixed,
+                        tolerance=tolerance_for(est.relative))
     if plot:
         _plot(sig, d, plot, f"{sig.description}, {geom.designation} at "
                             f"{freqs.shaft * 60:.6g} rpm")
     if json_out:
         out = d.to_dict()
         out.update(signal=sig.description, support=sig.support, fs=sig.fs,
-                   bearing=geom.designation, speed=omega, duration=duration)
+                   bearing=geom.designation, speed=omega, duration=duration,
+                   speed_estimate=est.to_dict(), contact_angle_reason=why)
         print_json(out)
         return
     print(f"signal: {sig.description}, {sig.x.size} samples at {sig.fs:.6g} Hz "
           f"({duration:.4g} s)")
+    print(f"speed: {est.hz * 60:.6g} +- {est.uncertainty * 60:.2g} rpm ({est.method})")
     print(f"bearing {geom.designation} at {freqs.shaft * 60:.6g} rpm: FTF {freqs.ftf:.2f}, "
-          f"BPFO {freqs.bpfo:.2f}, BPFI {freqs.bpfi:.2f}, BSF {freqs.bsf:.2f} Hz")
+          f"BPFO {freqs.bpfo:.2f}, BPFI {freqs.bpfi:.2f}, BSF {freqs.bsf:.2f} Hz; contact angle "
+          f"{math.degrees(alpha):.4g} deg ({why})")
     kg = d.kurtogram
     how = (f"kurtogram level {kg.level:.1f}, K = {kg.peak:.2f}" if kg else "given")
     print(f"band {d.band[0]:.0f}-{d.band[1]:.0f} Hz ({how}); pre-whitened: "
@@ -156,6 +183,51 @@ def diagnose_cmd(
     else:
         print("no line stands out of the noise floor")
     print(f"verdict: {d.verdict}  (rule: {rule_text()})")
+
+
+def _speed(ds, sig, speed, tach, ppr, where):
+    """The shaft speed (a SpeedEstimate) and the signal, order-tracked when a
+    tachometer shows the speed varying (docs/diagnostics.md, "The speed")."""
+    import dataclasses
+
+    from ..diagnostics.dataset import run_speed
+    from ..diagnostics.speed import (
+        ORDER_TRACK,
+        SpeedEstimate,
+        estimate_speed,
+        order_track,
+        parse_speed,
+        speed_from_tach,
+    )
+
+    kind, lo, hi = parse_speed(speed) if speed else (None, 0.0, 0.0)
+    if (tach is None) != (ppr is None):
+        raise InputError("--tach and --ppr go together: the tachometer channel and its pulses "
+                         "per revolution, e.g. --tach X130_tach --ppr 1")
+    if tach is not None:
+        if kind == "exact":
+            raise InputError(f"--speed {speed!r} is invalid with --tach: the tachometer gives "
+                             "the speed (a window ~S or LOW:HIGH may check it)")
+        est, pulses = speed_from_tach(ds["tach"].values, sig.fs, ppr)
+        w = 2 * math.pi * est.hz
+        if kind == "window" and not lo <= w <= hi:
+            raise InputError(f"the tachometer's speed, {est.hz * 60:.6g} rpm, is outside "
+                             f"--speed {speed!r} ({lo * 30 / math.pi:.6g}-{hi * 30 / math.pi:.6g} "
+                             "rpm): check --ppr or the window")
+        if est.spread > ORDER_TRACK:
+            x, rate = order_track(sig.x, sig.fs, pulses, ppr)
+            sig = dataclasses.replace(sig, x=x, description=sig.description + ", order-tracked "
+                                      f"(speed spread {est.spread:.1%}: read in orders x "
+                                      f"{est.hz * 60:.6g} rpm)")
+            est = dataclasses.replace(est, method=est.method + ", order-tracked")
+        return est, sig
+    if kind == "window":
+        return estimate_speed(sig.x, sig.fs, lo / (2 * math.pi), hi / (2 * math.pi)), sig
+    if kind == "exact":
+        return SpeedEstimate(lo / (2 * math.pi), 0.0, "given"), sig
+    w = run_speed(ds, where)
+    src = ds.attrs.get("speed_source")
+    return SpeedEstimate(w / (2 * math.pi), 0.0, f"from {src}" if src else "the run's"), sig
 
 
 def _is_netcdf(path: str) -> bool:

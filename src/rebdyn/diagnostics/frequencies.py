@@ -22,7 +22,7 @@ import math
 from ..errors import InputError
 
 __all__ = ["BearingFrequencies", "characteristic_frequencies", "frequencies_from_geometry",
-           "nominal_contact_angle"]
+           "nominal_contact_angle", "catalogue_contact_angle"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,6 +109,19 @@ def nominal_contact_angle(bearing) -> float:
     except (TypeError, ValueError):
         return 0.0
     return alpha if math.isfinite(alpha) and 0.0 <= alpha < math.pi / 2 else 0.0
+
+
+def catalogue_contact_angle(bearing) -> tuple[float, str]:
+    """The angle of the catalogues' and handbooks' tables (and of the CWRU table), rad,
+    and why: 0 for a deep-groove ball bearing (under a radial load its loaded balls
+    touch near 0, not at the free angle of its clearance) and a roller bearing; an
+    angular-contact bearing's nominal angle."""
+    kind = str(getattr(bearing, "type", ""))
+    if kind.startswith("angular-contact"):
+        a = nominal_contact_angle(bearing)
+        return a, f"the nominal angle of an {kind} bearing"
+    what = f"a {kind} bearing" if kind else "a bearing without a stated type"
+    return 0.0, f"the catalogue convention for {what}"
 
 
 def characteristic_frequencies(bearing, speed: float,

@@ -31,7 +31,7 @@ from .kurtogram import Kurtogram, fast_kurtogram
 from .prewhiten import cepstrum_prewhiten
 
 __all__ = ["Match", "Diagnosis", "diagnose_signal", "find_matches", "verdict_of",
-           "THRESHOLD_DB", "HARMONICS", "MIN_HARMONICS", "TOLERANCE", "FAULTS"]
+           "THRESHOLD_DB", "HARMONICS", "MIN_HARMONICS", "TOLERANCE", "FAULTS", "tolerance_for"]
 
 #: a line counts when it stands this far above the local median floor, dB (the
 #: squared-envelope spectrum of Gaussian noise exceeds its median by 12 dB in
@@ -115,12 +115,12 @@ def rule_text() -> str:
             "with the largest summed SNR is the verdict")
 
 
-def _line(es: EnvelopeSpectrum, f0: float) -> tuple[float, float]:
+def _line(es: EnvelopeSpectrum, f0: float, tolerance: float = TOLERANCE) -> tuple[float, float]:
     """The strongest bin within the tolerance of ``f0`` and its SNR (dB) over the
     median of the spectrum in +-max(20 bins, 10 %) about it, the window left out."""
     df = es.resolution
     f, p = es.frequency, es.power
-    half = max(MIN_BINS * df, TOLERANCE * f0)
+    half = max(MIN_BINS * df, tolerance * f0)
     inside = (f >= f0 - half) & (f <= f0 + half)
     if f0 + half > f[-1] or not inside.any():
         return float("nan"), float("-inf")
@@ -132,7 +132,8 @@ def _line(es: EnvelopeSpectrum, f0: float) -> tuple[float, float]:
     return float(f[i]), float(snr)
 
 
-def find_matches(es: EnvelopeSpectrum, freqs: BearingFrequencies) -> list[Match]:
+def find_matches(es: EnvelopeSpectrum, freqs: BearingFrequencies,
+                 tolerance: float = TOLERANCE) -> list[Match]:
     """Every harmonic 1..HARMONICS of each fault family, and its sidebands, examined."""
     out = []
     for fault, (_, attr, spacing) in FAULTS.items():
@@ -143,9 +144,9 @@ def find_matches(es: EnvelopeSpectrum, freqs: BearingFrequencies) -> list[Match]
             sides = (0,) if spacing is None else (0, -1, 1)
             for s in sides:
                 f0 = h * base + s * (getattr(freqs, spacing) if s else 0.0)
-                fm, snr = _line(es, f0)
+                fm, snr = _line(es, f0, tolerance)
                 if np.isfinite(fm):
-                    half = max(MIN_BINS * es.resolution, TOLERANCE * f0)
+                    half = max(MIN_BINS * es.resolution, tolerance * f0)
                     k = round(f0 / freqs.shaft) if freqs.shaft > 0 else 0
                     clash = k >= 1 and abs(f0 - k * freqs.shaft) <= half
                     out.append(Match(fault, h, s, f0, fm, snr, bool(clash)))
@@ -168,6 +169,12 @@ def verdict_of(examined: list[Match]) -> tuple[str, list[Match]]:
         if present and score > best_score:
             best, best_score = name, score
     return best, sorted(hits, key=lambda m: -m.snr)
+
+
+def tolerance_for(relative_uncertainty: float) -> float:
+    """The search half-width of the lines, relative: the slip allowance ``TOLERANCE``
+    plus twice the speed's relative standard uncertainty."""
+    return TOLERANCE + 2.0 * max(0.0, float(relative_uncertainty))
 
 
 def min_bandwidth(freqs: BearingFrequencies) -> float:
@@ -193,9 +200,12 @@ def _score(verdict: str, hits: list[Match]) -> float:
 
 
 def diagnose_signal(x, fs: float, freqs: BearingFrequencies, *, prewhiten: bool | str = "auto",
-                    band=None, max_level: int | None = None) -> Diagnosis:
+                    band=None, max_level: int | None = None,
+                    tolerance: float = TOLERANCE) -> Diagnosis:
     """The whole chain on one signal: pre-whitening, kurtogram band (unless ``band``
-    is given), squared envelope spectrum, matches and verdict.
+    is given), squared envelope spectrum, matches and verdict; ``tolerance`` the
+    search half-width about each line, relative (the slip allowance, widened by
+    the speed's uncertainty: :func:`tolerance_for`).
 
     ``prewhiten``: True, False, or ``"auto"``: the chain with and without it, keeping
     the more conclusive (a fault found over none, then the larger summed SNR of the
@@ -219,7 +229,7 @@ def diagnose_signal(x, fs: float, freqs: BearingFrequencies, *, prewhiten: bool 
             kg = fast_kurtogram(w, fs, max_level, low, low)
             b = kg.band
         es = squared_envelope_spectrum(w, fs, b)
-        examined = find_matches(es, freqs)
+        examined = find_matches(es, freqs, tolerance)
         verdict, hits = verdict_of(examined)
         score = _score(verdict, hits)
         if score > best_score:
