@@ -9,7 +9,8 @@
   of the highest; the best candidate's harmonics standing ``LINE_DB`` over the floor
   are located to a fraction of a bin (parabolic interpolation of the log spectrum)
   and fr is their least-squares fit ``f_k = k fr``; its uncertainty the fit's
-  standard error, at least a bin over ``2 sqrt(3) k_max`` (the quantisation of the highest harmonic used).
+  standard error, at least a bin over ``2 sqrt(3) k_max`` (the quantisation of the
+  highest harmonic used).
 - **From a tachometer**: ``PPR`` pulses a revolution; the rising crossings of the
   midpoint between the 5th and 95th percentile, interpolated between samples, give
   the revolution times; the speed their mean rate, its uncertainty the spread of the
