@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from .envelope import EnvelopeSpectrum, check_signal, squared_envelope_spectrum
+from .evidence import weigh
 from .frequencies import BearingFrequencies
 from .kurtogram import Kurtogram, fast_kurtogram
 from .prewhiten import cepstrum_prewhiten
@@ -53,7 +54,7 @@ MIN_BINS = 1.5
 EDGE = 0.05
 #: fault family -> (verdict, the attribute of BearingFrequencies, the sideband spacing)
 FAULTS = {
-    "bpfo": ("outer-race", "bpfo", None),
+    "bpfo": ("outer-race", "bpfo", "shaft"),
     "bpfi": ("inner-race", "bpfi", "shaft"),
     "bsf2": ("rolling-element", "bsf2", "ftf"),
 }
@@ -91,10 +92,16 @@ class Diagnosis:
     spectrum: EnvelopeSpectrum
     frequencies: BearingFrequencies
     prewhitened: bool
+    families: dict = dataclasses.field(default_factory=dict)
+    candidates: list = dataclasses.field(default_factory=list)
+    tolerance: float = TOLERANCE
 
     def to_dict(self) -> dict:
         return {
             "verdict": self.verdict,
+            "candidates": list(self.candidates),
+            "families": {e.name: e.to_dict() for e in self.families.values()},
+            "tolerance": self.tolerance,
             "band": list(self.band),
             "kurtosis": None if self.kurtogram is None else self.kurtogram.peak,
             "level": None if self.kurtogram is None else self.kurtogram.level,
@@ -105,14 +112,18 @@ class Diagnosis:
         }
 
 
-def rule_text() -> str:
+def rule_text(tolerance: float = TOLERANCE) -> str:
     """The verdict rule in one sentence (printed by ``rebdyn diagnose``)."""
-    return (f"a fault is present when >= {MIN_HARMONICS} of its first {HARMONICS} harmonics, "
-            "or 1 harmonic and 1 sideband (inner race +-fr, element +-FTF), "
-            f"stand >= {THRESHOLD_DB:g} dB above the local median floor within "
-            f"+-{TOLERANCE:.0%}; lines on a shaft harmonic do not count, 2 sidebands of "
-            "such a harmonic stand in for it; the present fault "
-            "with the largest summed SNR is the verdict")
+    from .evidence import DOMINANCE
+
+    return (f"lines count at >= {THRESHOLD_DB:g} dB over the local median floor within "
+            f"+-{tolerance:.2%} (slip and speed uncertainty), off the shaft harmonics; a "
+            "family is present when its own lines hold its fundamental (or a sideband of it) "
+            "and one more line, or a consistent harmonic series; a line two families share "
+            "is neither's, and lines on the leading race fault's comb h f +- k fr "
+            "(|k| <= 3) are its load-zone modulation, not another fault; ambiguous: present "
+            f"only with such lines, or two present within a factor {DOMINANCE:g} of summed "
+            "SNR")
 
 
 def _line(es: EnvelopeSpectrum, f0: float, tolerance: float = TOLERANCE) -> tuple[float, float]:
@@ -153,22 +164,38 @@ def find_matches(es: EnvelopeSpectrum, freqs: BearingFrequencies,
     return out
 
 
-def verdict_of(examined: list[Match]) -> tuple[str, list[Match]]:
-    """The verdict by the rule of this module, and the detected lines strongest first."""
-    hits = [m for m in examined if m.snr >= THRESHOLD_DB]
-    best, best_score = "none", -np.inf
-    for fault, (name, _, _) in FAULTS.items():
-        mine = [m for m in hits if m.fault == fault and not m.shaft_harmonic]
-        harm = {m.harmonic for m in mine if m.sideband == 0}
-        side = [m for m in mine if m.sideband != 0]
-        hidden = {m.harmonic for m in examined
-                  if m.fault == fault and m.sideband == 0 and m.shaft_harmonic}
-        present = (len(harm) >= MIN_HARMONICS or (len(harm) >= 1 and len(side) >= 1)
-                   or len([m for m in side if m.harmonic in hidden]) >= 2)
-        score = sum(m.snr for m in mine)
-        if present and score > best_score:
-            best, best_score = name, score
-    return best, sorted(hits, key=lambda m: -m.snr)
+def verdict_of(examined: list[Match], freqs: BearingFrequencies | None = None,
+               es: EnvelopeSpectrum | None = None) -> tuple[str, list[Match]]:
+    """The verdict by the rule of :mod:`.evidence`, and the detected lines strongest
+    first (without a spectrum: a resolution of 1 Hz)."""
+    from .evidence import weigh
+
+    hits = sorted([m for m in examined if m.snr >= THRESHOLD_DB], key=lambda m: -m.snr)
+    if es is None:
+        f = np.arange(0.0, 1e5, 1.0)
+        es = EnvelopeSpectrum(f, np.zeros_like(f), (0.0, 1.0))
+    if freqs is None:
+        from .frequencies import frequencies_from_geometry
+
+        freqs = frequencies_from_geometry(9, 1.0, 5.0, 0.0)
+    verdict, _, _ = weigh(examined, freqs, es, THRESHOLD_DB)
+    return verdict, hits
+
+
+def cage_matches(es: EnvelopeSpectrum, freqs: BearingFrequencies,
+                 tolerance: float = TOLERANCE) -> list[Match]:
+    """The first HARMONICS harmonics of FTF examined (a cage fault, or an element
+    fault's cage modulation)."""
+    out = []
+    for h in range(1, HARMONICS + 1):
+        f0 = h * freqs.ftf
+        fm, snr = _line(es, f0, tolerance)
+        if np.isfinite(fm):
+            half = max(MIN_BINS * es.resolution, tolerance * f0)
+            k = round(f0 / freqs.shaft) if freqs.shaft > 0 else 0
+            clash = k >= 1 and abs(f0 - k * freqs.shaft) <= half
+            out.append(Match("ftf", h, 0, f0, fm, snr, bool(clash)))
+    return out
 
 
 def tolerance_for(relative_uncertainty: float) -> float:
@@ -193,10 +220,13 @@ def _prepare(a: np.ndarray, whiten: bool) -> np.ndarray:
     return w[m:w.size - m] if w.size - 2 * m >= 64 else w
 
 
-def _score(verdict: str, hits: list[Match]) -> float:
-    fault = {name: key for key, (name, _, _) in FAULTS.items()}.get(verdict)
-    return sum(m.snr for m in hits if m.fault == fault and not m.shaft_harmonic) \
-        if fault else 0.0
+def _score(verdict: str, families: dict, candidates: list) -> float:
+    """A definite verdict scores its family's own lines; an ambiguous one half its
+    best candidate's; none 0."""
+    by_name = {e.name: e.score for e in families.values()}
+    if verdict == "ambiguous":
+        return 0.5 * max((by_name.get(c, 0.0) for c in candidates), default=0.0)
+    return by_name.get(verdict, 0.0)
 
 
 def diagnose_signal(x, fs: float, freqs: BearingFrequencies, *, prewhiten: bool | str = "auto",
@@ -230,10 +260,12 @@ def diagnose_signal(x, fs: float, freqs: BearingFrequencies, *, prewhiten: bool 
             b = kg.band
         es = squared_envelope_spectrum(w, fs, b)
         examined = find_matches(es, freqs, tolerance)
-        verdict, hits = verdict_of(examined)
-        score = _score(verdict, hits)
+        fam_lines = examined + cage_matches(es, freqs, tolerance)
+        verdict, cands, families = weigh(fam_lines, freqs, es, THRESHOLD_DB, a, fs)
+        hits = sorted([m for m in examined if m.snr >= THRESHOLD_DB], key=lambda m: -m.snr)
+        score = _score(verdict, families, cands)
         if score > best_score:
             best_score = score
             best = Diagnosis(verdict, (float(b[0]), float(b[1])), hits, examined, kg, es,
-                             freqs, whiten)
+                             freqs, whiten, families, cands, tolerance)
     return best
