@@ -9,7 +9,8 @@ and twice its uncertainty; the frequencies at 0 deg).
     python -m benchmarks.bench_diagnose [--seeds 20] [--healthy 200] [--out table.md]
 
 Prints a table per fault x SNR x speed error: the share called right, and the
-healthy records' false alarms (any verdict but none)."""
+healthy records' false alarms (a fault named, or ambiguous between faults; inconclusive
+counted apart)."""
 
 from __future__ import annotations
 
@@ -65,16 +66,19 @@ def main(argv=None) -> int:
             for snr in SNRS:
                 got = [diagnose(kind, snr, err, seed)[0] for seed in range(args.seeds)]
                 right = sum(g == VERDICT[kind] for g in got)
-                wrong = sum(g not in (VERDICT[kind], "none", "ambiguous") for g in got)
+                wrong = sum(g not in (VERDICT[kind], "none", "ambiguous", "inconclusive")
+                            for g in got)
                 cells.append(f"{right}/{len(got)}" + (f" ({wrong} wrong)" if wrong else ""))
             lines.append(f"| {kind} | {err:+.0%} | " + " | ".join(cells) + " |")
             print(lines[-1], flush=True)
     alarms = {}
     for snr in (0.0, -6.0):
         got = [diagnose("healthy", snr, 0.0, 10_000 + seed)[0] for seed in range(args.healthy)]
-        alarms[snr] = [g for g in got if g != "none"]
+        alarms[snr] = [g for g in got if g not in ("none", "inconclusive")]
+        weak = sum(g == "inconclusive" for g in got)
         lines.append(f"| healthy | 0 % | {snr:+g} dB: {len(alarms[snr])} false alarms of "
-                     f"{len(got)} ({', '.join(sorted(set(alarms[snr]))) or '-'}) |")
+                     f"{len(got)} ({', '.join(sorted(set(alarms[snr]))) or '-'}), "
+                     f"{weak} inconclusive |")
         print(lines[-1], flush=True)
     text = "\n".join(lines) + f"\n\n({time.perf_counter() - t0:.0f} s)\n"
     if args.out:

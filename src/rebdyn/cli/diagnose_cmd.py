@@ -182,7 +182,21 @@ def diagnose_cmd(
                   f"{m.snr:>8.1f}{note}")
     else:
         print("no line stands out of the noise floor")
-    print(f"verdict: {d.verdict}  (rule: {rule_text()})")
+    for e in d.families.values():
+        sev = ("" if e.severity is None else
+               f"; envelope line {_g(e.severity, sig)} at {e.severity_frequency:.2f} Hz in "
+               f"{d.band[0]:.0f}-{d.band[1]:.0f} Hz")
+        print(f"  {e.name:<16}{e.status:<10}{e.score:6.1f} dB  {e.reason}{sev}")
+    also = f" between {' and '.join(d.candidates)}" if d.verdict in (
+        "ambiguous", "inconclusive") and d.candidates else ""
+    print(f"verdict: {d.verdict}{also}  (rule: {rule_text(d.tolerance)})")
+
+
+def _g(value: float, sig) -> str:
+    """An envelope amplitude in g when the record is an acceleration in m/s^2."""
+    if "m/s^2" in sig.description:
+        return f"{value / 9.80665:.3g} g"
+    return f"{value:.3g} (the record's unit)"
 
 
 def _speed(ds, sig, speed, tach, ppr, where):

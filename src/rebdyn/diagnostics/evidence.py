@@ -26,7 +26,10 @@ harmonic:
 5. **Verdict.** The one present family; of two or more, the first when its score
    (summed SNR of its own lines, dB) is at least ``DOMINANCE`` times the next,
    else ``ambiguous`` between them; none present: ``ambiguous`` when a family is,
-   else ``none``.
+   else ``inconclusive`` when a family holds own lines the rule does not support
+   (a weak record: something stands out, too little to name), else ``none``. The
+   cage alone reads ``ambiguous`` between cage and rolling element: an FTF series is
+   also an element fault's cage modulation.
 
 The severity: the amplitude of the envelope (not squared) of the record
 band-passed in the diagnosis band, at the strongest own line of each present or
@@ -108,15 +111,18 @@ def _comb(rate: float, fr: float, f: np.ndarray) -> np.ndarray:
 
 def envelope_amplitude(x, fs: float, band, frequency: float) -> float:
     """The amplitude of the envelope ``|x_b + i H[x_b]|`` of ``x`` band-passed in
-    ``band`` at ``frequency`` (the largest bin within one of it), in x's units."""
+    ``band`` at ``frequency``, in x's units: the largest bin within two of it of the
+    flat-top-windowed spectrum (a line between bins loses < 0.1 %, not the
+    rectangular window's up to 36 %)."""
     from scipy import signal as sps
 
     env = np.abs(sps.hilbert(bandpass(x, fs, band)))
     env = env - env.mean()
-    spec = 2 * np.abs(np.fft.rfft(env)) / env.size
+    w = sps.windows.flattop(env.size, sym=False)
+    spec = 2 * np.abs(np.fft.rfft(env * w)) / w.sum()
     f = np.fft.rfftfreq(env.size, 1.0 / fs)
     i = int(np.argmin(np.abs(f - frequency)))
-    return float(np.max(spec[max(i - 1, 0):i + 2]))
+    return float(np.max(spec[max(i - 2, 0):i + 3]))
 
 
 def weigh(examined, freqs: BearingFrequencies, es: EnvelopeSpectrum, threshold: float,
@@ -182,7 +188,12 @@ def weigh(examined, freqs: BearingFrequencies, es: EnvelopeSpectrum, threshold: 
             cands = [FAMILIES[k][0] for k in present if ev[k].score * DOMINANCE >= a]
     else:
         amb = [FAMILIES[k][0] for k in ev if ev[k].status == "ambiguous"]
-        verdict, cands = ("ambiguous", amb) if amb else ("none", [])
+        weak = [FAMILIES[k][0] for k in ev if ev[k].lines]
+        verdict, cands = (("ambiguous", amb) if amb else
+                          ("inconclusive", weak) if weak else ("none", []))
+    if verdict == "cage":
+        # an FTF series is a cage fault's or an element fault's cage modulation
+        verdict, cands = "ambiguous", ["cage", "rolling-element"]
     if x is not None and fs is not None:
         for e in ev.values():
             pool = e.lines or (e.coincident + e.explained if e.status == "ambiguous" else [])
