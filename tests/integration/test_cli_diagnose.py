@@ -143,7 +143,10 @@ def test_diagnose_table_and_plot(runs, tmp_path):
 def test_diagnose_named_signal_and_given_band(runs, cli_json):
     out = cli_json("diagnose", runs["outer"], "--signal", "u:ux", "--band", "2500:4500")
     assert out["band"] == [2500.0, 4500.0]
-    assert out["verdict"] == "none"  # ux holds only a random walk, no impacts
+    # ux holds only a random walk, no impacts: no fault named (a stray line over 12 dB
+    # reads inconclusive)
+    assert out["verdict"] in ("none", "inconclusive")
+    assert all(e["status"] == "absent" for e in out["families"].values())
 
 
 def test_diagnose_support_coordinate(tmp_path, cli, cli_json):

@@ -31,9 +31,11 @@ harmonic:
    cage alone reads ``ambiguous`` between cage and rolling element: an FTF series is
    also an element fault's cage modulation.
 
-The severity: the amplitude of the envelope (not squared) of the record
-band-passed in the diagnosis band, at the strongest own line of each present or
-ambiguous family, in the record's units (g when it is in m/s^2).
+The severity: the amplitude of the envelope (not squared) of the record (not
+pre-whitened) band-passed in the diagnosis band, at the fundamental of each present
+or ambiguous family when it was found, else at its strongest line, in the record's
+units (printed in g when they are m/s^2). It depends on the band, which is reported
+beside it.
 """
 
 from __future__ import annotations
@@ -198,7 +200,8 @@ def weigh(examined, freqs: BearingFrequencies, es: EnvelopeSpectrum, threshold: 
         for e in ev.values():
             pool = e.lines or (e.coincident + e.explained if e.status == "ambiguous" else [])
             if e.status != "absent" and pool:
-                top = max(pool, key=lambda m: m.snr)
+                fund = [m for m in pool if m.harmonic == 1 and m.sideband == 0]
+                top = max(fund or pool, key=lambda m: m.snr)
                 e.severity = envelope_amplitude(x, fs, es.band, top.frequency)
                 e.severity_frequency = top.frequency
     return verdict, cands, ev
