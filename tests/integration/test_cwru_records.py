@@ -76,6 +76,24 @@ def test_the_healthy_record(diagnose, capsys):
     assert out["verdict"] == "none"
 
 
+def test_the_healthy_record_decimated_to_12_khz(tmp_path, capsys):
+    """The 48 kHz normal record resampled to 12 kHz (an anti-alias FIR, 1 in 4) names
+    no fault."""
+    from scipy.io import loadmat, savemat
+    from scipy.signal import resample_poly
+
+    from rebdyn.cli import main
+
+    m = loadmat(DATA / "97.mat")
+    p = tmp_path / "97-12k.mat"
+    savemat(p, {"X097_DE_time": resample_poly(m["X097_DE_time"].ravel(), 1, 4)[:, None],
+                "X097RPM": m["X097RPM"]})
+    capsys.readouterr()
+    main(["diagnose", str(p), "--fs", "12kHz", "--units", "g", "--spec", "6205", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["verdict"] == "none", out["families"]
+
+
 @pytest.mark.xfail(strict=True, reason="record 118 (ball 0.007 in) reads outer-race: the "
                    "full record holds BPFO 107.7 Hz at 24.9 dB and 2x at 24.3 dB, this excerpt "
                    "BPFO at 16 dB and its -fr sideband")

@@ -129,3 +129,14 @@ def test_severity_is_the_envelope_amplitude(m, f0):
     assert ev["bpfo"].severity == pytest.approx(a * m, rel=0.03)
     assert ev["bpfo"].severity_frequency == f0
     assert ev["bpfi"].severity is None
+
+
+def test_one_family_supported_only_by_a_shared_line_is_inconclusive():
+    """The CWRU normal record decimated to 12 kHz: 3 BPFI and 3 BPFI - fr, and 2 BPFI on
+    the line 3 BPFO also claims; the outer race has no other line."""
+    shared = 2 * F.bpfi
+    lines = [line("bpfi", 3, snr=15.5), line("bpfi", 3, -1, snr=14.0),
+             line("bpfi", 2, snr=13.1, at=shared), line("bpfo", 3, snr=13.1, at=shared)]
+    v, cands, status, _ = verdict(lines)
+    assert status["bpfi"] == "ambiguous" and status["bpfo"] == "absent"
+    assert (v, cands) == ("inconclusive", ["inner-race"])

@@ -25,9 +25,10 @@ harmonic:
    count; ``absent``: not supported by all its lines.
 5. **Verdict.** The one present family; of two or more, the first when its score
    (summed SNR of its own lines, dB) is at least ``DOMINANCE`` times the next,
-   else ``ambiguous`` between them; none present: ``ambiguous`` when a family is,
-   else ``inconclusive`` when a family holds own lines the rule does not support
-   (a weak record: something stands out, too little to name), else ``none``. The
+   else ``ambiguous`` between them; none present: ``ambiguous`` when two families
+   are, ``inconclusive`` when one is (supported only by a line it shares) or when
+   a family holds own lines the rule does not support (a weak record: something
+   stands out, too little to name), else ``none``. The
    cage alone reads ``ambiguous`` between cage and rolling element: an FTF series is
    also an element fault's cage modulation.
 
@@ -191,8 +192,10 @@ def weigh(examined, freqs: BearingFrequencies, es: EnvelopeSpectrum, threshold: 
     else:
         amb = [FAMILIES[k][0] for k in ev if ev[k].status == "ambiguous"]
         weak = [FAMILIES[k][0] for k in ev if ev[k].lines]
-        verdict, cands = (("ambiguous", amb) if amb else
-                          ("inconclusive", weak) if weak else ("none", []))
+        # one family supported only by a line it shares (or one explained away): no
+        # choice between faults, too little to name one
+        verdict, cands = (("ambiguous", amb) if len(amb) >= 2 else
+                          ("inconclusive", amb or weak) if amb or weak else ("none", []))
     if verdict == "cage":
         # an FTF series is a cage fault's or an element fault's cage modulation
         verdict, cands = "ambiguous", ["cage", "rolling-element"]
