@@ -140,3 +140,16 @@ def test_one_family_supported_only_by_a_shared_line_is_inconclusive():
     v, cands, status, _ = verdict(lines)
     assert status["bpfi"] == "ambiguous" and status["bpfo"] == "absent"
     assert (v, cands) == ("inconclusive", ["inner-race"])
+
+
+def test_the_outer_race_needs_its_carrier_and_an_element_fault_its_cage_lines():
+    """The built-in NU205 roller case: BPFO - fr and 3 BPFO are no outer race (the
+    outer race's modulation is partial: BPFO itself stays); the inner race's
+    sidebands stand in for its fundamental. An element fault explains FTF lines that
+    score higher than its own."""
+    assert verdict([line("bpfo", 1, -1), line("bpfo", 3)])[0] == "inconclusive"
+    assert verdict([line("bpfi", 1, -1), line("bpfi", 3)])[0] == "inner-race"
+    lines = [line("bsf2", 1, +1, snr=15.0), line("bsf2", 1, -1, snr=15.0),
+             line("ftf", 1, snr=17.0), line("ftf", 2, snr=16.0), line("ftf", 3, snr=14.0)]
+    v, cands, status, ev = verdict(lines)
+    assert v == "rolling-element" and status["ftf"] != "present" and len(ev["ftf"].explained) == 3

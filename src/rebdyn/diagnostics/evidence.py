@@ -7,8 +7,10 @@ harmonics 1..HARMONICS and their sidebands, +-fr about BPFO and BPFI, +-FTF abou
 harmonic:
 
 1. **The rule.** A family is supported by a set of its lines when they hold its
-   *fundamental* (the first harmonic, or a sideband of it: a modulated line splits)
-   together with one more of its lines, or a *consistent harmonic series*: two
+   *fundamental* (the first harmonic, or for the inner race and the elements, which
+   pass through the load zone, a sideband of it: a deeply modulated line splits;
+   the outer race's and the cage's must be the line itself) together with one more
+   of its lines, or a *consistent harmonic series*: two
    harmonics h1 < h2 (>= 2) whose rates ``f_h/h`` agree within a bin over h; or two
    sidebands of a harmonic hidden on a shaft harmonic.
 2. **Coincident lines.** A line found by two families (the same bin within
@@ -18,8 +20,8 @@ harmonic:
    family on its comb ``h f* + k fr`` (``|k| <= COMB_SIDEBANDS``, f* the rate its
    fundamental was found at): fr sidebands of BPFO harmonics are the load zone's
    modulation of an outer-race fault, not an inner race, *unless* BPFI itself (the
-   line) is there off the comb. An element fault explains the FTF lines (its cage
-   modulation).
+   line) is there off the comb. An element fault supported by its own lines
+   explains the FTF lines (its cage modulation), whichever family leads.
 4. **Status.** ``present``: supported by its own lines (neither coincident nor
    explained); ``ambiguous``: supported only when the coincident or explained lines
    count; ``absent``: not supported by all its lines.
@@ -60,6 +62,9 @@ DOMINANCE = 1.5
 COMB_SIDEBANDS = 3
 #: two found lines this many bins apart are the same line
 SAME_BINS = 1.0
+#: families whose fundamental must be the line itself, not a sideband of it: the
+#: outer race is stationary, its load-zone modulation partial, the carrier stays
+CARRIER = ("bpfo", "ftf")
 
 
 @dataclasses.dataclass
@@ -86,10 +91,10 @@ class FamilyEvidence:
                 "severity": self.severity, "severity_frequency": self.severity_frequency}
 
 
-def _supported(lines, hidden: set[int], df: float) -> tuple[bool, str]:
+def _supported(lines, hidden: set[int], df: float, carrier: bool = False) -> tuple[bool, str]:
     harm = {m.harmonic: m for m in lines if m.sideband == 0}
     side = [m for m in lines if m.sideband != 0]
-    fund = 1 in harm or any(m.harmonic == 1 for m in side)
+    fund = 1 in harm or (not carrier and any(m.harmonic == 1 for m in side))
     if fund and len(lines) >= 2:
         what = "fundamental" if 1 in harm else "sideband of the fundamental"
         return True, f"the {what} and {len(lines) - 1} more line(s)"
@@ -147,7 +152,8 @@ def weigh(examined, freqs: BearingFrequencies, es: EnvelopeSpectrum, threshold: 
         e.coincident = [m for m in hits if m.fault == fam and id(m) in shared]
     # the lead: the best-scoring family its own lines support
     ranked = sorted(ev, key=lambda k: -sum(m.snr for m in own[k]))
-    lead = next((k for k in ranked if _supported(own[k], hidden[k], df)[0]), None)
+    lead = next((k for k in ranked if _supported(own[k], hidden[k], df, k in CARRIER)[0]),
+                None)
     if lead is not None:
         for fam in ev:
             if fam == lead:
@@ -164,15 +170,20 @@ def weigh(examined, freqs: BearingFrequencies, es: EnvelopeSpectrum, threshold: 
                 on = []
             ev[fam].explained = on
             own[fam] = [m for m in own[fam] if m not in on]
+    # an element fault supported by its own lines explains the FTF lines (its cage
+    # modulation), whichever family leads
+    if lead != "bsf2" and _supported(own["bsf2"], hidden["bsf2"], df)[0]:
+        ev["ftf"].explained = ev["ftf"].explained + own["ftf"]
+        own["ftf"] = []
     for fam, e in ev.items():
         e.lines = sorted(own[fam], key=lambda m: -m.snr)
         e.score = float(sum(m.snr for m in own[fam]))
-        ok, why = _supported(own[fam], hidden[fam], df)
+        ok, why = _supported(own[fam], hidden[fam], df, fam in CARRIER)
         if ok:
             e.status, e.reason = "present", why
             continue
         every = own[fam] + e.coincident + e.explained
-        ok_all, why_all = _supported(every, hidden[fam], df)
+        ok_all, why_all = _supported(every, hidden[fam], df, fam in CARRIER)
         if ok_all:
             e.status = "ambiguous"
             e.reason = (f"{why_all}, only counting lines shared with or explained by "

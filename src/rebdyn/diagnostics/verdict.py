@@ -118,12 +118,13 @@ def rule_text(tolerance: float = TOLERANCE) -> str:
 
     return (f"lines count at >= {THRESHOLD_DB:g} dB over the local median floor within "
             f"+-{tolerance:.2%} (slip and speed uncertainty), off the shaft harmonics; a "
-            "family is present when its own lines hold its fundamental (or a sideband of it) "
-            "and one more line, or a consistent harmonic series; a line two families share "
-            "is neither's, and lines on the leading race fault's comb h f +- k fr "
-            "(|k| <= 3) are its load-zone modulation, not another fault; ambiguous: present "
-            f"only with such lines, or two present within a factor {DOMINANCE:g} of summed "
-            "SNR")
+            "family is present when its own lines hold its fundamental (inner race, "
+            "element: or a sideband of it) and one more line, or a consistent harmonic "
+            "series; a line two families share is neither's, and lines on the leading race "
+            "fault's comb h f +- k fr (|k| <= 3) are its load-zone modulation, not another "
+            "fault; ambiguous: two present within a factor "
+            f"{DOMINANCE:g} of summed SNR, or two supported only with shared lines; "
+            "inconclusive: lines too few to name a fault")
 
 
 def _line(es: EnvelopeSpectrum, f0: float, tolerance: float = TOLERANCE) -> tuple[float, float]:
