@@ -108,7 +108,7 @@ class Diagnosis:
             "matches": [m.to_dict() for m in self.matches],
             "frequencies": self.frequencies.to_dict(),
             "prewhitened": self.prewhitened,
-            "rule": rule_text(),
+            "rule": rule_text(self.tolerance),
         }
 
 
