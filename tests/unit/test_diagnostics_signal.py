@@ -180,8 +180,13 @@ VERDICT = {"outer": "outer-race", "inner": "inner-race", "ball": "rolling-elemen
 def test_verdict_on_synthetic_faults(bearing, kind, rpm, seed):
     x, f = _case(kind, rpm, seed, bearing)
     d = diagnose_signal(x, FS, f)
-    assert d.verdict == VERDICT[kind], [(m.fault, m.harmonic, m.sideband, m.snr)
-                                        for m in d.matches]
+    lines = [(m.fault, m.harmonic, m.sideband, m.snr) for m in d.matches]
+    if kind == "healthy":
+        # no fault named: a stray line over 12 dB reads inconclusive, never a family
+        assert d.verdict in ("none", "inconclusive"), lines
+        assert all(e.status == "absent" for e in d.families.values()), lines
+    else:
+        assert d.verdict == VERDICT[kind], lines
     if kind != "healthy":
         # the band holds the 3.5 kHz resonance or lies within a bandwidth of it (at 3600
         # rpm the NU205 ECP's bands must be 1.9 kHz wide and start above 1.9 kHz: [4, 6] kHz
