@@ -625,7 +625,8 @@ def test_bearing_frequencies_at_30_hz(text, capsys):
     out = capsys.readouterr().out
     assert "shaft 1800 rpm = 30 Hz" in out, out
     ftf = next(line.split() for line in out.splitlines() if line.startswith("FTF"))
-    d, D, a = 7.9375, 39.04, math.radians(10.1801)  # the 6205's line of the output
+    # the 6205 at the catalogue convention's 0 deg (docs/diagnostics.md; CWRU's table)
+    d, D, a = 7.9375, 39.04, 0.0
     assert float(ftf[2]) == pytest.approx(0.5 * (1 - d / D * math.cos(a)), rel=2e-4)
     assert float(ftf[1]) == pytest.approx(30.0 * float(ftf[2]), rel=1e-5)
 
@@ -663,12 +664,12 @@ def test_plot_fmax_6000_rpm_is_100_hz(text, result_nc, tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("text", SPEED_30HZ)
 def test_diagnose_speed_30_hz(text, result_nc, capsys):
-    """``diagnose --speed "30 Hz"``: the defect frequencies at 1800 rpm (FTF 12.00 Hz, not
-    1.91 Hz)."""
+    """``diagnose --speed "30 Hz"``: the defect frequencies at 1800 rpm (FTF 11.95 Hz at
+    the 0 deg default, 0.39828 x 30 Hz; not 1.91 Hz)."""
     assert main(["diagnose", result_nc, "--speed", text]) == 0
     out = capsys.readouterr().out
     line = next(x for x in out.splitlines() if x.startswith("bearing 6205 at"))
-    assert line.startswith("bearing 6205 at 1800 rpm: FTF 12.00, BPFO 107.98, BPFI 162.02"), line
+    assert line.startswith("bearing 6205 at 1800 rpm: FTF 11.95, BPFO 107.54, BPFI 162.46"), line
 
 
 def test_a_supports_case_reads_bare_numbers_as_a_single_bearing_case_does():
