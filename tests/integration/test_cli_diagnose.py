@@ -235,3 +235,6 @@ def test_bearing_frequencies_table_and_errors(cli):
     assert_one_line_error(cli("bearing", "6205", "--frequencies", "--speed", "1797",
                                  "--fy", "1 kN"), "--fy")
     assert json.loads(cli("bearing", "6205", "--fy", "1 kN", "--json").stdout)["load"]
+    # an angle the load solution would silently ignore
+    assert_one_line_error(cli("bearing", "6205", "--fy", "1 kN", "--contact-angle", "0"),
+                          "without --frequencies")

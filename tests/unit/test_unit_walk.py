@@ -97,6 +97,9 @@ QUANTITY_FLAGS = {
     ("continue", "--switch-at"): ("angular_velocity", ["{}", "{},8500"]),
     ("diagnose", "--speed"): ("angular_velocity", ["{}"]),
     ("diagnose", "--band"): ("frequency", ["{}:2 kHz"]),
+    ("bearing", "--contact-angle"): ("angle", ["{}"]),
+    ("diagnose", "--contact-angle"): ("angle", ["{}"]),
+    ("diagnose", "--fs"): ("frequency", ["{}"]),
 }
 #: every other option (not a quantity: a name, a file, a count, a tolerance, --set, whose
 #: values are case keys walked below)
@@ -116,7 +119,8 @@ OTHER_OPTIONS = {
     "continue": {"--parameter", "--set", "--plot", "--sweep", "--out", "--switch",
                  "--ds-max", "--max-points", "--json"},
     "warmup": {"--jobs", "--all", "--quiet"},
-    "diagnose": {"--bearing", "--signal", "--spec", "--prewhiten", "--plot", "--json"},
+    "diagnose": {"--bearing", "--signal", "--spec", "--prewhiten", "--plot", "--json",
+                 "--channel", "--units", "--tach", "--ppr"},
     "flexible": {"--out", "--set", "--json"},
     "case show": set(),
     "case list": set(),
@@ -204,6 +208,13 @@ def _argv(command, flag, value, tmp_path, result_nc):
         "continue": ["continue", "balanced-rotor", "--range", "5000:6000"],
         "diagnose": ["diagnose", result_nc],
     }[command]
+    if (command, flag) == ("bearing", "--contact-angle"):  # read with --frequencies only
+        base = ["bearing", "6205", "--frequencies", "--speed", "1797"]
+    if (command, flag) == ("diagnose", "--fs"):  # the rate of a measured record
+        csv = tmp_path / "r.csv"
+        np.savetxt(csv, np.random.default_rng(1).standard_normal(12000), header="acc [g]",
+                   comments="")
+        base = ["diagnose", str(csv), "--spec", "6205", "--speed", "1797"]
     if flag in base:  # the flag under test replaces the base's value
         i = base.index(flag)
         base = base[:i] + base[i + 2:]

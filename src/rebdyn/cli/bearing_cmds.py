@@ -105,6 +105,9 @@ def bearing_cmd(
                            "--cage-angle": cage_angle, "--plot": plot},
                           contact_angle)
         return
+    if contact_angle is not None:
+        raise InputError(f"--contact-angle {contact_angle!r} is invalid without --frequencies: "
+                         "the load solution finds each element's contact angle itself")
     if plot:
         from ..atomic import check_destination
 
