@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from scipy import signal as sps
 
@@ -101,13 +101,19 @@ def test_kurtogram_of_white_noise_is_flat(seed):
 
 @given(res=st.floats(1200.0, 5000.0), rate=st.floats(30.0, 150.0), seed=st.integers(0, 10**6),
        zeta=st.floats(0.02, 0.06))
+@example(res=3258.0, rate=100.0, seed=12, zeta=0.02)  # near the premise's edge (4 tau =
+@example(res=3247.0, rate=101.0, seed=12, zeta=0.02)  # 9.8 ms, the impacts 10 ms apart)
 def test_kurtogram_picks_the_resonance(res, rate, seed, zeta):
     """Impacts ringing a resonance in white noise: the band chosen holds the resonance
     or lies within one bandwidth of it (the kurtosis also rewards the sharp skirts on
     either side, where the impulse responses are shortest), and is narrower than fs/4,
-    while the impacts are impulsive: each ringing decays (3 time constants) before the
-    next impact."""
-    assume(3.0 / (zeta * 2 * np.pi * res) < 1.0 / rate)
+    while the impacts are impulsive: each ringing decays (4 time constants, to 1.8 % of
+    its amplitude) before the next impact. At 3 time constants the thorough profile found
+    rings that still overlap enough (res 3250 Hz, zeta 0.02, 136 impacts/s: 5 % left at the
+    next impact, seed 12) to bring the kurtosis of the resonance band down to about the
+    noise's (0.5-0.6), where the band picked lies elsewhere; the examples sit at the new
+    edge, with the same resonance and seed."""
+    assume(4.0 / (zeta * 2 * np.pi * res) < 1.0 / rate)
     x = impact_signal(FS, 1.0, rate, resonance=res, damping_ratio=zeta, noise=0.2, seed=seed)
     kg = fast_kurtogram(x, FS)
     assert kg.band[0] <= res <= kg.band[1] or abs(kg.centre - res) <= kg.bandwidth
