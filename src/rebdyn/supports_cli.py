@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from .analysis.supports_summary import supports_summary
 from .errors import InputError
 
 __all__ = ["plan_supports", "run_supports", "check_supports", "supports_summary"]
@@ -78,32 +79,6 @@ def plan_supports(sc, base):
     return system, opts
 
 
-def supports_summary(ds) -> dict:
-    """JSON summary in SI: per support the bearing force range and the
-    peak-to-peak bearing displacement; the rotor's peak-to-peak; the run's stats."""
-    half = ds.time.values >= ds.time.values[0] + 0.5 * (ds.time.values[-1] - ds.time.values[0])
-    out = {"supports": [], "rotor": {}, "stats": {
-        "steps": int(ds.attrs["steps"]), "integration_seconds": float(ds.attrs[
-            "integration_seconds"]), "dt": float(ds.attrs["dt"]) if math.isfinite(ds.attrs["dt"])
-        else None, "rejected_steps": int(ds.attrs["rejected_steps"])}}
-    for i, name in enumerate(ds.support.values.tolist()):
-        F = ds.Fb.values[:, i]
-        d = ds.d.values[:, i]
-        out["supports"].append({
-            "name": name, "z": float(ds.z.values[i]),
-            "Fb_min": F.min(axis=0).tolist(), "Fb_max": F.max(axis=0).tolist(),
-            "Fb_mean": F.mean(axis=0).tolist(),
-            "d_peak_to_peak": np.ptp(d, axis=0).tolist(),
-            "d_peak_to_peak_second_half": np.ptp(d[half], axis=0).tolist()})
-    u = ds.u.values
-    amp = np.hypot(u[:, 0] - u[:, 0].mean(), u[:, 1] - u[:, 1].mean())
-    k = int(np.argmax(amp))
-    out["rotor"] = {"peak_to_peak": np.ptp(u, axis=0).tolist(),
-                    "largest_radius": float(amp[k]),
-                    "speed_at_largest": float(ds.speed.values[k])}
-    return out
-
-
 def run_supports(sc, base, out=None, csv=None, json_out=False, quiet=False, text=None) -> None:
     """``rebdyn run`` of a ``[[supports]]`` case."""
     from .atomic import write_or_keep
@@ -116,7 +91,13 @@ def run_supports(sc, base, out=None, csv=None, json_out=False, quiet=False, text
                          "(the per-support variables do not fit one table)")
     system, opts = plan_supports(sc, base)
     ds = simulate_supported(system, opts.pop("duration"), **opts)
+    # the resolved case as TOML, as every rebdyn run records it (rebdyn run --from);
+    # case_json, read by older readers, too
+    import tomli_w
+
+    ds.attrs["case_toml"] = tomli_w.dumps(sc.model_dump(exclude_none=True))
     ds.attrs["case_json"] = sc.model_dump_json()
+    ds.attrs["case_name"] = str(sc.case.get("name", ""))
     if base is not None:
         ds.attrs["case_base"] = str(base)
     if out:
@@ -128,22 +109,51 @@ def run_supports(sc, base, out=None, csv=None, json_out=False, quiet=False, text
     if quiet:
         return
     name = sc.case.get("name", "supports case")
-    w0, w1, _ = opts["speed"]
-    print(f"{name}: {len(system.supports)} supports, {system.dofs} DOFs, restoring, "
-          f"{opts['method']}, "
-          f"{w0 * RPM:.0f} to {w1 * RPM:.0f} rpm")
-    for s in summary["supports"]:
-        f0, f1, pp = s["Fb_min"], s["Fb_max"], s["d_peak_to_peak"]
-        print(f"  {s['name']:<12} z = {s['z'] * 1e3:7.1f} mm  Fb x {f0[0]:.1f} .. {f1[0]:.1f} N,"
-              f" y {f0[1]:.1f} .. {f1[1]:.1f} N; d peak-to-peak x {pp[0] * 1e6:.3g} um, "
-              f"y {pp[1] * 1e6:.3g} um")
-    r = summary["rotor"]
-    print(f"largest orbit radius {r['largest_radius'] * 1e6:.3g} um at "
-          f"{r['speed_at_largest'] * RPM:.0f} rpm")
+    print_supports_summary(name, system, opts, summary)
     st = summary["stats"]
     print(f"{st['steps']} steps in {st['integration_seconds']:.3g} s")
     if out:
         print(f"result: {out}")
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def _um(v) -> str:
+    return f"{v * 1e6:.4g}"
+
+
+def print_supports_summary(name, system, opts, summary) -> None:
+    """The text summary of a ``[[supports]]`` run: per support the bearing load
+    (the force of the shaft on the bearing) and its displacement, then the centre
+    of mass, over the window of :func:`supports_summary`."""
+    w0, w1, _ = opts["speed"]
+    speed = f"{w0 * RPM:.0f} rpm" if w0 == w1 else f"{w0 * RPM:.0f} to {w1 * RPM:.0f} rpm"
+    print(f"{name}: {_plural(len(system.supports), 'support')}, {system.dofs} DOFs, restoring, "
+          f"{opts['method']}, {speed}")
+    w = summary["window"]
+    print(f"statistics over {w['rule']}, {w['start']:.6g} to {w['end']:.6g} s; "
+          "bearing load = force of the shaft on the bearing")
+    for s in summary["supports"]:
+        f0, f1, fm, d = s["Fb_min"], s["Fb_max"], s["Fb_mean"], s["d"]
+        print(f"  {s['name']:<12} z = {s['z'] * 1e3:7.1f} mm  bearing load x {f0[0]:.1f} .. "
+              f"{f1[0]:.1f} N (mean {fm[0]:.1f}), y {f0[1]:.1f} .. {f1[1]:.1f} N (mean "
+              f"{fm[1]:.1f})")
+        print(f"  {'':<12} displacement mean x {_um(d['mean'][0])}, y {_um(d['mean'][1])} um; "
+              f"peak-to-peak x {_um(d['peak_to_peak'][0])}, y {_um(d['peak_to_peak'][1])} um; "
+              f"largest radius {_um(d['largest_radius'])} um"
+              + (f" at {d['speed_at_largest'] * RPM:.0f} rpm" if w0 != w1 else ""))
+        if "housing" in s:
+            h = s["housing"]
+            print(f"  {'':<12} housing mean x {_um(h['mean'][0])}, y {_um(h['mean'][1])} um; "
+                  f"peak-to-peak x {_um(h['peak_to_peak'][0])}, y {_um(h['peak_to_peak'][1])} "
+                  f"um; largest radius {_um(h['largest_radius'])} um")
+    r = summary["rotor"]["orbit"]
+    print(f"  {'centre of mass':<12} mean x {_um(r['mean'][0])}, y {_um(r['mean'][1])} um; "
+          f"peak-to-peak x {_um(r['peak_to_peak'][0])}, y {_um(r['peak_to_peak'][1])} um; "
+          f"largest orbit radius {_um(r['largest_radius'])} um"
+          + (f" at {r['speed_at_largest'] * RPM:.0f} rpm" if w0 != w1 else ""))
 
 
 def check_supports(spec: str, sc, base, resolve: bool = True) -> None:
@@ -155,11 +165,13 @@ def check_supports(spec: str, sc, base, resolve: bool = True) -> None:
         from .cases.supports import build_supported_rotor
 
         system = build_supported_rotor(sc, base)
-        print(f"{spec}: valid for rebdyn modes ({len(system.supports)} supports, {system.dofs} "
+        print(f"{spec}: valid for rebdyn modes ({_plural(len(system.supports), 'support')}, "
+              f"{system.dofs} "
               "DOFs; no speed.shaft, so not for rebdyn run)")
         return
     system, opts = plan_supports(sc, base)
     w0, w1, _ = opts["speed"]
-    print(f"{spec}: valid ({len(system.supports)} supports, {system.dofs} DOFs, restoring, "
+    print(f"{spec}: valid ({_plural(len(system.supports), 'support')}, {system.dofs} DOFs, "
+          "restoring, "
           f"{opts['method']}, "
           f"{w0 * RPM:.0f} to {w1 * RPM:.0f} rpm, {opts['duration']:g} s)")

@@ -6,8 +6,8 @@ static equilibrium of all supports with the compiled core's RK4 loop
 (:func:`rebdyn.integrate.rk4.rk4_entry`, Eqs. 22-23; no Python call per
 step), and returns an
 :class:`xarray.Dataset` with the rotor's ``u(time, dof)`` and ``v``, the
-shaft speed, and per support ``Fb(time, support, bdof)`` (the bearing's
-reaction on the shaft), ``d(time, support, bdof)`` (its displacement
+shaft speed, and per support ``Fb(time, support, bdof)`` (the bearing load:
+the force of the shaft on the bearing; the bearing pushes the shaft with ``-Fb``), ``d(time, support, bdof)`` (its displacement
 ``T(z) u - E h``) and ``h(time, support, hdof)`` (housing motion, 0 without
 a housing), with a ``support`` coordinate holding the names.
 """
@@ -140,7 +140,8 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
             "Fe": (("time", "dof"), out_Fe, {"units": "N or N m",
                                              "long_name": "unbalance force at the centre of mass"}),
             "Fb": (("time", "support", "bdof"), out_F,
-                   {"units": "N or N m", "long_name": "bearing reaction on the shaft"}),
+                   {"units": "N or N m",
+                    "long_name": "bearing load: force of the shaft on the bearing"}),
             "d": (("time", "support", "bdof"), d,
                   {"units": "m or rad", "long_name": "bearing displacement T(z) u - E h"}),
             "h": (("time", "support", "hdof"), h,
@@ -177,6 +178,11 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
                              f"{snr:g} dB" if snr is not None else f"{noise:g} m/s^2 rms"),
                    "snr_db": np.nan_to_num(snr_db.ravel(), posinf=999.0),
                    "noise_seed": int(noise_seed)})
+    # each support's element-pass order fb / fs (0: a linear support), for the forcing
+    # period of the steady statistics (rebdyn.analysis.periods)
+    ds["pass_order"] = ("support", np.array([s.pass_order for s in system.supports]),
+                        {"units": "1", "long_name": "element-pass frequency over shaft "
+                         "frequency (0: no cage dependence)"})
     return ds
 
 

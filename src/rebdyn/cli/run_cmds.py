@@ -15,6 +15,9 @@ case_app = typer.Typer(help="Built-in cases and case files.\n\nExample: rebdyn c
                         "wang-zhu-2019 > my-case.toml", no_args_is_help=True)
 
 MODEL_CHOICES = ("restoring", "wang-zhu", "time-varying-stiffness")
+#: Fb of every result: the force of the shaft on the bearing (the bearing pushes the
+#: shaft with -Fb); under a load fy > 0 alone Fb_y = +fy
+LOAD_LABEL = "bearing load (shaft on bearing)"
 
 
 DT_ADVICE = "write e.g. '1 us' (for {n} steps per revolution: --steps-per-rev {n})"
@@ -117,23 +120,26 @@ def run_cmd(
                        steps_per_rev, rtol, atol, duration, transient, decimate, sets)
     if case is not None and _run_supports(case, extra, dt_s, out, csv, json_out, quiet):
         return
+    recorded = None
+    if from_result is not None:
+        recorded, rbase = _recorded_case(load_dataset(from_result), from_result)
+        from ..cases.supports import is_supports_mapping
+
+        if is_supports_mapping(recorded):
+            _run_recorded_supports(recorded, rbase, extra, from_result, dt_s, out, csv,
+                                   json_out, quiet)
+            return
     if out is not None and not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
     for flag, dest in (("--out", out), ("--csv", csv)):
         if dest:  # before the computation: a bad destination costs nothing
             check_destination(dest, flag)
     if from_result is not None:
-        ds0 = load_dataset(from_result)
-        text = ds0.attrs.get("case_toml")
-        if not text:
-            raise InputError(f"result '{from_result}' records no case (made by another tool?)")
-        import tomllib
-
         from ..cases import apply_overrides, case_from_mapping
 
-        data = apply_overrides(tomllib.loads(text), extra)
+        data = apply_overrides(recorded, extra)
         c = case_from_mapping(data, where=f"case recorded in {from_result}")
-        base = Path(ds0.attrs.get("case_base", ".")) if ds0.attrs.get("case_base") else None
+        base = rbase
     else:
         c, base = read_case(case, extra)
     from ..integrate import refuse_unsupported  # before building: no compilation yet
@@ -180,17 +186,67 @@ def _run_supports(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
     got = read_supports_case(case, extra)
     if got is None:
         return False
+    _supports_checks(dt_s, out)
+    from ..supports_cli import run_supports
+
+    run_supports(*got, out=out, csv=csv, json_out=json_out, quiet=quiet)
+    return True
+
+
+def _recorded_case(ds0, from_result: str):
+    """``(mapping, base folder or None)`` of the case a result records: the
+    ``case_toml`` attribute every ``rebdyn run`` writes (and, in results of
+    ``[[supports]]`` runs written before it, ``case_json``)."""
+    import json
+    import tomllib
+
+    text = ds0.attrs.get("case_toml")
+    try:
+        if text:
+            data = tomllib.loads(text)
+        elif ds0.attrs.get("case_json"):
+            data = json.loads(ds0.attrs["case_json"])
+        else:
+            raise InputError(f"result '{from_result}' records no case (no case_toml attribute: "
+                             "not written by rebdyn run?)")
+    except (ValueError, tomllib.TOMLDecodeError) as exc:
+        raise InputError(f"result '{from_result}': its recorded case does not read back "
+                         f"({exc})") from None
+    base = Path(ds0.attrs["case_base"]) if ds0.attrs.get("case_base") else None
+    return data, base
+
+
+def _run_recorded_supports(data, base, extra, from_result, dt_s, out, csv, json_out,
+                           quiet) -> None:
+    """``rebdyn run --from`` of a ``[[supports]]`` result: its recorded case again."""
+    from pydantic import ValidationError
+
+    from ..bearings.bearing_file import pydantic_error
+    from ..cases import apply_overrides
+    from ..cases.supports import SupportsCase
+
+    where = f"case recorded in {from_result}"
+    try:
+        sc = SupportsCase.model_validate(apply_overrides(data, extra))
+    except ValidationError as exc:
+        raise pydantic_error(exc, where) from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    _supports_checks(dt_s, out)
+    from ..supports_cli import run_supports
+
+    run_supports(sc, base, out=out, csv=csv, json_out=json_out, quiet=quiet)
+
+
+def _supports_checks(dt_s, out) -> None:
     if dt_s is not None:
         raise InputError("--dt is invalid with [[supports]]: give --steps-per-rev")
     if out is not None and not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
     from ..atomic import check_destination
-    from ..supports_cli import run_supports
 
     if out:
         check_destination(out, "--out")
-    run_supports(*got, out=out, csv=csv, json_out=json_out, quiet=quiet)
-    return True
 
 
 class _RunProgress:
@@ -235,14 +291,16 @@ def _print_summary(c, s, out) -> None:
           + (f" ({c.model.reading})" if c.model.force == "wang-zhu" else "")
           + f", {c.integrator.method}")
     print(f"fs = {f['fs']:.2f} Hz, fb = {f['fb']:.2f} Hz (fb/fs = {f['fb'] / f['fs']:.4f})")
-    print(f"steady window {st['window'][0]:.4g} to {st['window'][1]:.4g} s: {st['detail']}")
+    print(f"steady statistics over {st['window_rule']}, {st['window'][0]:.6g} to "
+          f"{st['window'][1]:.6g} s ({st['detail']})")
     print(f"{'dof':<9}{'mean':>12}{'peak-to-peak':>15}{'rms':>12}")
     units = ("um", "um", "um", "urad", "urad")
     for i, d in enumerate(st["dof"]):
         print(f"{d:<9}{st['mean'][i] * 1e6:>9.4g} {units[i]:<3}{st['peak_to_peak'][i] * 1e6:>11.4g}"
               f" {units[i]:<3}{st['rms'][i] * 1e6:>8.4g} {units[i]}")
+    print(f"largest orbit radius (ux, uy about the mean) {st['largest_radius'] * 1e6:.4g} um")
     fb, fe = s["bearing_force"], s["unbalance_force"]
-    for label, f, mean in (("bearing force", fb, True), ("unbalance force", fe, False)):
+    for label, f, mean in ((LOAD_LABEL, fb, True), ("unbalance force", fe, False)):
         # x and y always (a load in either shows), z when it carries a force
         shown = [i for i in range(3) if i < 2 or max(abs(f["min"][i]), abs(f["max"][i])) > 0]
         print(f"{label}: " + "; ".join(
