@@ -40,25 +40,28 @@ class RebdynAccessor:
 
         return result_type(self._ds)
 
-    def plot(self, kind: str, dof: str = "uy", fmax: float | None = None):
+    def plot(self, kind: str, dof: str = "uy", fmax: float | None = None,
+             at: str | None = None):
         """The figure ``kind`` of ``rebdyn plot`` as a matplotlib Figure.
 
-        Runs: ``time``, ``orbit``, ``phase``, ``spectrum``, ``poincare``;
-        sweeps: ``sweep``, ``waterfall``, ``bifurcation``; studies: ``sweep``.
-        ``dof`` and ``fmax`` (Hz) as the CLI's ``--dof`` and ``--fmax``.
+        Runs (single-bearing, ``[[supports]]``, flexible): ``time``, ``orbit``,
+        ``phase``, ``spectrum``, ``poincare``; sweeps: ``sweep``, ``waterfall``,
+        ``bifurcation``; studies: ``sweep``; branches (``rebdyn continue``):
+        ``bifurcation``. ``dof``, ``fmax`` (Hz) and ``at`` (a support or node) as
+        the CLI's ``--dof``, ``--fmax`` and ``--at``.
         Save it with ``fig.savefig(...)`` or :func:`rebdyn.plotting.save_figure`.
         """
         from .plotting.results import result_figure
 
-        return result_figure(self._ds, kind, dof, fmax)
+        return result_figure(self._ds, kind, dof, fmax, at=at)
 
-    def spectrum(self, dof: str = "uy", fmax: float | None = None):
+    def spectrum(self, dof: str = "uy", fmax: float | None = None, at: str | None = None):
         """The amplitude spectrum of a run's ``dof`` with its peaks labelled
         ``m fb ± n fs`` (a :class:`rebdyn.analysis.Spectrum`): the one
         ``plot("spectrum")`` draws (:func:`rebdyn.plotting.results.run_spectrum`)."""
         from .plotting.results import run_spectrum
 
-        return run_spectrum(self._ds, dof, fmax)
+        return run_spectrum(self._ds, dof, fmax, at=at)
 
     def summary(self) -> dict:
         """The numbers ``rebdyn run --json`` (a run:
@@ -67,9 +70,23 @@ class RebdynAccessor:
         result its counts and settings with the per-point series."""
         kind = self.result_type
         if kind == "run":
+            from .plotting.results import run_kind
+
+            if run_kind(self._ds) == "supports":
+                from .analysis.supports_summary import supports_summary
+
+                return supports_summary(self._ds)
+            if run_kind(self._ds) == "flexible":
+                from .analysis.supports_summary import flexible_summary
+
+                return flexible_summary(self._ds)
             from .analysis.summary import run_summary
 
             return run_summary(self._ds)
+        if kind == "branches":
+            from .periodic.case_branch import branch_json
+
+            return branch_json(self._ds)
         if kind == "sweep":
             from .sweeps import sweep_summary
 

@@ -45,6 +45,7 @@ class ForcingPeriod:
     period: float
     description: str
     exact: bool
+    once: str = "once per revolution"  #: how a Poincaré section at this period is named
 
 
 def forcing_period(fs: float, unbalance: bool, pass_orders=(), *,
@@ -60,7 +61,8 @@ def forcing_period(fs: float, unbalance: bool, pass_orders=(), *,
         return ForcingPeriod(1.0 / fs, f"whole revolutions (1/fs, fs = {fs:.6g} Hz)", True)
     if not unbalance and len(orders) == 1:
         fb = orders[0] * fs
-        return ForcingPeriod(1.0 / fb, f"whole element passes (1/fb, fb = {fb:.6g} Hz)", True)
+        return ForcingPeriod(1.0 / fb, f"whole element passes (1/fb, fb = {fb:.6g} Hz)", True,
+                              "once per element pass")
     q = 1
     for r in orders + ([1.0] if unbalance else []):
         fr = Fraction(r).limit_denominator(MAX_DENOMINATOR)
@@ -77,17 +79,20 @@ def forcing_period(fs: float, unbalance: bool, pass_orders=(), *,
                              g.denominator * f.denominator)
             T = 1.0 / (float(g) * fs)
             if T <= span:
-                return ForcingPeriod(T, f"the common element-pass period ({T:.6g} s = "
-                                     f"{float(1 / g):.6g}/fs)", True)
+                return ForcingPeriod(T, f"whole common element-pass periods ({T:.6g} s = "
+                                     f"{float(1 / g):.6g}/fs)", True,
+                                     "once per common element-pass period")
         fb = orders[0] * fs
         return ForcingPeriod(1.0 / fb, f"whole element passes of the first bearing (fb = "
-                             f"{fb:.6g} Hz; the element passes are not commensurate)", False)
+                             f"{fb:.6g} Hz; the element passes are not commensurate)", False,
+                             "once per element pass of the first bearing")
     if q and q / fs <= span:
         if q == 1:
             return ForcingPeriod(1.0 / fs, f"whole revolutions (1/fs, fs = {fs:.6g} Hz; fb/fs "
                                  "whole)", True)
         return ForcingPeriod(q / fs, f"whole common periods of unbalance and element pass "
-                             f"({q}/fs = {q / fs:.6g} s)", True)
+                             f"({q}/fs = {q / fs:.6g} s)", True,
+                             f"once per common period ({q}/fs)")
     return ForcingPeriod(1.0 / fs, f"whole revolutions (1/fs, fs = {fs:.6g} Hz; unbalance and "
                          "element pass not commensurate: quasi-periodic)", False)
 

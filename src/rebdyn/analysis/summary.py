@@ -43,7 +43,8 @@ def steady_window(ds) -> dict:
     desc = fp.description
     if n == 1:
         for many, one in (("revolutions", "revolution"), ("element passes", "element pass"),
-                          ("common periods", "common period")):
+                          ("common periods", "common period"),
+                          ("common element-pass periods", "common element-pass period")):
             desc = desc.replace(f"whole {many}", f"whole {one}", 1)
     what = (f"{n} {desc}" if n else
             f"the whole record, shorter than one period ({fp.description})")

@@ -16,7 +16,7 @@ import numpy as np
 from .periods import largest_radius, period_stats
 from .summary import steady_window
 
-__all__ = ["supports_summary"]
+__all__ = ["supports_summary", "flexible_summary"]
 
 
 def _orbit(t, x, y, a, b, speed=None) -> dict:
@@ -73,4 +73,29 @@ def supports_summary(ds) -> dict:
                     "mean": period_stats(t, u, a, b)["mean"].tolist(),
                     "largest_radius": rot["largest_radius"],
                     "speed_at_largest": rot["speed_at_largest"], "orbit": rot}
+    return out
+
+
+def flexible_summary(ds) -> dict:
+    """The same numbers for a flexible run (``rebdyn flexible --out``): per node
+    (the shaft at each support and disk) its orbit, per rolling support the
+    bearing load range and mean (the force of the shaft on the bearing), over
+    the window of :func:`rebdyn.analysis.summary.steady_window` (whole
+    revolutions at constant speed; a run-up: the whole record, with the speed
+    at the largest radius)."""
+    t = ds.time.values
+    win = steady_window(ds)
+    a, b = win["start"], win["end"]
+    sp = ds.speed.values
+    out = {"window": {"start": a, "end": b, "periods": win["periods"], "period": win["period"],
+                      "rule": win["description"]}, "nodes": [], "supports": []}
+    for name in ds.node.values.tolist():
+        o = _orbit(t, ds.x.sel(node=name).values, ds.y.sel(node=name).values, a, b, sp)
+        out["nodes"].append({"name": str(name), **o})
+    if "bearing_fx" in ds:
+        for i, name in enumerate(ds.support.values.tolist()):
+            F = np.column_stack([ds.bearing_fx.values[:, i], ds.bearing_fy.values[:, i]])
+            st = period_stats(t, F, a, b)
+            out["supports"].append({"name": str(name), "Fb_min": st["min"].tolist(),
+                                    "Fb_max": st["max"].tolist(), "Fb_mean": st["mean"].tolist()})
     return out

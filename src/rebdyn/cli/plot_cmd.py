@@ -18,15 +18,20 @@ KINDS = RUN_KINDS + SWEEP_KINDS
 
 def plot_cmd(
     result: str = typer.Argument(
-        ..., help="A run result (rebdyn run --out), a sweep store (rebdyn sweep --out) or a "
-        "study result (STORE/study.nc)."
+        ..., help="A run result (rebdyn run --out, of any case kind, or rebdyn flexible "
+        "--out), a sweep store (rebdyn sweep --out), a study result (STORE/study.nc) or "
+        "branches (rebdyn continue --out)."
     ),
     kind: str = typer.Option(
         ..., "--kind", "-k",
         help="Run result: time, orbit, phase, spectrum, poincare. Sweep store: sweep, "
-        "waterfall, bifurcation. Study result: sweep.",
+        "waterfall, bifurcation. Study result: sweep. Branches: bifurcation.",
     ),
     dof: str = typer.Option("uy", help="Degree of freedom: ux, uy (uz, theta_x, theta_y)."),
+    at: str = typer.Option(
+        None, "--at", help="Where in a [[supports]] run: a support's name (its bearing "
+        "displacement; default the first support) or 'rotor' (the centre of mass); in a "
+        "flexible run: a node (a support's name or diskN; default the first disk)."),
     out: str = typer.Option(
         None, help="Figure file (.png, .svg, .pdf); default RESULT-KIND.png beside the result."
     ),
@@ -34,7 +39,7 @@ def plot_cmd(
                                   "waterfall), e.g. '3 kHz' (a bare number: Hz)."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors."),
 ) -> None:
-    """Plot a run, a sweep or a study result, axes in engineering units.
+    """Plot a run, a sweep, a study or a branch result, axes in engineering units.
 
     Example: rebdyn plot run.nc --kind spectrum --fmax 3000 --out spectrum.png
     """
@@ -61,11 +66,11 @@ def plot_cmd(
     try:
         result_type(ds)
     except InputError:
-        raise InputError(f"result '{result}' holds neither a run, a speed sweep nor a study of "
-                         f"rebdyn (variables: {', '.join(map(str, ds.data_vars)) or 'none'})"
-                         ) from None
+        raise InputError(f"result '{result}' holds neither a run, a speed sweep, a study nor "
+                         "branches of rebdyn (variables: "
+                         f"{', '.join(map(str, ds.data_vars)) or 'none'})") from None
     _plt()
-    fig = result_figure(ds, kind, dof, fmax, source=result, cli=True)
+    fig = result_figure(ds, kind, dof, fmax, source=result, cli=True, at=at)
     import matplotlib.pyplot as plt
 
     from ..plotting.bearing import save_figure

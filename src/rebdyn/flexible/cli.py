@@ -53,6 +53,10 @@ def flexible_cmd(
     info = summary(system, kw["speed"])
     if out is not None:
         ds = simulate(system, **kw)
+        import tomli_w
+
+        ds.attrs["case_name"] = str(c.case.get("name", case))  # rebdyn plot's title
+        ds.attrs["case_toml"] = tomli_w.dumps(c.model_dump(exclude_none=True))
 
         def save(path):
             with atomic_path(path, suffix=".nc.part") as tmp:
@@ -62,6 +66,9 @@ def flexible_cmd(
         info["out"] = str(out)
         info["dt"] = ds.attrs["dt"]
         info["steps"] = int(round(kw["t_end"] / ds.attrs["dt"]))
+        from ..analysis.supports_summary import flexible_summary
+
+        info["response"] = flexible_summary(ds)
     if json_out:
         print_json(info)
         return
@@ -77,6 +84,15 @@ def flexible_cmd(
         typer.echo(f"  support {s['name']} (node {s['node']}): static x {s['x']:.4g} m, "
                    f"y {s['y']:.4g} m")
     if out is not None:
+        fl = info["response"]
+        w = fl["window"]
+        typer.echo(f"response over {w['rule']}, {w['start']:.6g} to {w['end']:.6g} s:")
+        for nd in fl["nodes"]:
+            at = (f" at {nd['speed_at_largest']:.6g} rad/s" if not w["periods"] else "")
+            typer.echo(f"  {nd['name']:<8} mean x {nd['mean'][0] * 1e6:.4g}, y "
+                       f"{nd['mean'][1] * 1e6:.4g} um; peak-to-peak x "
+                       f"{nd['peak_to_peak'][0] * 1e6:.4g}, y {nd['peak_to_peak'][1] * 1e6:.4g} "
+                       f"um; largest radius {nd['largest_radius'] * 1e6:.4g} um{at}")
         typer.echo(f"{info['steps']} steps of {info['dt']:.4g} s written to {out}")
 
 

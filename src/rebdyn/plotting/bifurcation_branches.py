@@ -7,7 +7,7 @@ import numpy as np
 
 from .bearing import save_figure
 
-__all__ = ["plot_branches"]
+__all__ = ["plot_branches", "branches_figure"]
 
 _MARK = {"fold": ("o", "tab:red"), "period-doubling": ("s", "tab:green"),
          "neimark-sacker": ("^", "tab:purple")}
@@ -23,6 +23,30 @@ def plot_branches(ds, path, sweep=None, scale=1.0, unit="", span=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    fig = branches_figure(ds, sweep, scale, unit, span)
+    out = save_figure(fig, path)
+    plt.close(fig)
+    return out
+
+
+def _axis_unit(ds) -> tuple[float, str]:
+    """The scale and unit of a branch store's parameter axis: rpm for a speed, else
+    the SI unit it records."""
+    units = str(ds.parameter.attrs.get("units", ""))
+    key = str(ds.attrs.get("parameter_key", ds.parameter.attrs.get("case_key", "")))
+    if key.startswith("speed.") or units == "rad/s":
+        return 30.0 / np.pi, "rpm"
+    return 1.0, units
+
+
+def branches_figure(ds, sweep=None, scale=None, unit=None, span=None):
+    """The branch figure of :func:`plot_branches` as a Figure (``rebdyn plot
+    CONTINUE.nc --kind bifurcation``); without ``scale``: rpm for a speed, else
+    the parameter's SI unit."""
+    import matplotlib.pyplot as plt
+
+    if scale is None:
+        scale, unit = _axis_unit(ds)
     fig, ax = plt.subplots(figsize=(7, 4))
     lam = ds.parameter.values * scale
     pp = ds.pp_uy.values * 1e6
@@ -58,10 +82,11 @@ def plot_branches(ds, path, sweep=None, scale=1.0, unit="", span=None):
     ax.set_xlabel(f"{ds.attrs.get('parameter', 'parameter')}" + (f" ({unit})" if unit else ""))
     ax.set_ylabel("p-p uy (um)")
     ax.legend(fontsize=7)
+    if ds.attrs.get("case"):
+        ax.set_title(f"{ds.attrs['case']}: periodic orbits over {ds.attrs.get('parameter', '')}",
+                     fontsize=9)
     fig.tight_layout()
-    out = save_figure(fig, path)
-    plt.close(fig)
-    return out
+    return fig
 
 
 def _sorted(x, y):

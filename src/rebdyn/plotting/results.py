@@ -17,29 +17,139 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["RUN_KINDS", "SWEEP_KINDS", "STUDY_KINDS", "KINDS", "result_type", "result_figure",
-           "run_spectrum"]
+__all__ = ["RUN_KINDS", "SWEEP_KINDS", "STUDY_KINDS", "BRANCH_KINDS", "KINDS", "result_type",
+           "result_figure", "run_spectrum", "run_view", "run_kind", "run_places"]
 
 RUN_KINDS = ("time", "orbit", "phase", "spectrum", "poincare")
 SWEEP_KINDS = ("sweep", "waterfall", "bifurcation")
 STUDY_KINDS = ("sweep",)
+BRANCH_KINDS = ("bifurcation",)
 KINDS = RUN_KINDS + SWEEP_KINDS
 _HOLDS = {"run": "a run (time history)", "sweep": "a speed sweep",
-          "study": "a study result (rebdyn study)"}
-_PLOTS = {"run": RUN_KINDS, "sweep": SWEEP_KINDS, "study": STUDY_KINDS}
+          "study": "a study result (rebdyn study)",
+          "branches": "branches of periodic orbits (rebdyn continue --out)"}
+_PLOTS = {"run": RUN_KINDS, "sweep": SWEEP_KINDS, "study": STUDY_KINDS,
+          "branches": BRANCH_KINDS}
 
 
 def result_type(ds) -> str:
-    """``"run"``, ``"sweep"`` or ``"study"``: what a rebdyn dataset holds
-    (InputError for anything else)."""
+    """``"run"`` (a single-bearing, ``[[supports]]`` or flexible run),
+    ``"sweep"``, ``"study"`` or ``"branches"`` (``rebdyn continue --out``):
+    what a rebdyn dataset holds (InputError for anything else)."""
     if "study_hash" in ds.attrs and "point" in ds.dims and "pp_uy" in ds.data_vars:
         return "study"
     if "pp_uy" in ds.data_vars and "speed" in ds.dims and "direction" in ds.dims:
         return "sweep"
-    if "u" in ds.data_vars and "time" in ds.dims:
+    if "bifurcation_kind" in ds.data_vars and "parameter" in ds.coords and "point" in ds.dims:
+        return "branches"
+    if "time" in ds.dims and ("u" in ds.data_vars or ("x" in ds.data_vars
+                                                      and "node" in ds.dims)):
         return "run"
-    raise InputError("the dataset holds neither a run, a speed sweep nor a study of rebdyn "
-                     f"(variables: {', '.join(map(str, ds.data_vars)) or 'none'})")
+    raise InputError("the dataset holds neither a run, a speed sweep, a study nor branches of "
+                     f"rebdyn (variables: {', '.join(map(str, ds.data_vars)) or 'none'})")
+
+
+def run_kind(ds) -> str:
+    """``"single"``, ``"supports"`` or ``"flexible"``: the kind of a run result."""
+    if "node" in ds.dims and "x" in ds.data_vars:
+        return "flexible"
+    if "support" in ds.dims and "d" in ds.data_vars:
+        return "supports"
+    return "single"
+
+
+def run_places(ds) -> list[str]:
+    """What ``at`` may name in a run: the supports and ``rotor`` (the centre of
+    mass) of a ``[[supports]]`` run, the nodes of a flexible run (its supports and
+    disks); nothing for a single-bearing run (the rotor at its bearing)."""
+    kind = run_kind(ds)
+    if kind == "supports":
+        return [str(v) for v in ds.support.values] + ["rotor"]
+    if kind == "flexible":
+        return [str(v) for v in ds.node.values]
+    return []
+
+
+def _default_place(ds) -> str | None:
+    kind = run_kind(ds)
+    if kind == "supports":  # a support moves under a couple unbalance, the centre of mass not
+        return str(ds.support.values[0])
+    if kind == "flexible":
+        nodes = [str(v) for v in ds.node.values]
+        disks = [n for n in nodes if n.startswith("disk")]
+        return disks[0] if disks else nodes[0]
+    return None
+
+
+def run_view(ds, at: str | None = None, *, cli: bool = False):
+    """``(view, fs, fb, what)``: a run as ``u(time, dof)``, ``v(time, dof)``,
+    ``speed(time)``, the shaft and element-pass frequencies at the last saved
+    speed (Hz; ``fb`` None without a rolling bearing there) and what is shown.
+
+    Single-bearing run: the result itself. ``[[supports]]`` run: at a support
+    (default the first) its bearing displacement ``d`` (shaft relative to the
+    housing; velocity ``T(z) v`` minus the housing's, differentiated), at
+    ``rotor`` the centre of mass. Flexible run: the shaft at a node (default the
+    first disk; velocity differentiated from the saved positions)."""
+    import xarray as xr
+
+    from ..analysis.summary import characteristic_frequencies
+
+    kind = run_kind(ds)
+    places = run_places(ds)
+    if kind == "single":
+        if at not in (None, "rotor"):
+            raise InputError(f"{_opt('at', cli)} {at!r} is invalid: a single-bearing run holds "
+                             "the rotor at its bearing only")
+        f = characteristic_frequencies(ds)
+        return ds, f["fs"], f["fb"], ""
+    at = _default_place(ds) if at is None else at
+    if at not in places:
+        raise InputError(f"{_opt('at', cli)} {at!r} is invalid: this "
+                         f"{'[[supports]]' if kind == 'supports' else 'flexible'} run holds "
+                         f"{', '.join(places)}")
+    t = ds.time.values
+    sp = np.asarray(ds.speed.values, dtype=float)
+    fs = abs(float(sp[-1])) / (2 * math.pi)
+    attrs = {k: ds.attrs[k] for k in ("dofs", "force_model", "case_name", "case_toml")
+             if k in ds.attrs}
+    orders = (np.atleast_1d(ds["pass_order"].values).astype(float) if "pass_order" in ds
+              else np.zeros(0))
+    fb = None
+    if kind == "supports" and at == "rotor":
+        u, v, what = ds.u.values, ds.v.values, "centre of mass"
+        rolling = orders[orders > 0]
+        fb = float(rolling[0]) * fs if rolling.size else None
+    elif kind == "supports":
+        from ..supports import location_matrix
+
+        i = places.index(at)
+        u = ds.d.values[:, i]
+        v = ds.v.values @ location_matrix(float(ds.z.values[i])).T
+        if "h" in ds and np.any(ds.h.values[:, i] != 0.0):
+            v = v.copy()
+            v[:, :2] -= np.gradient(ds.h.values[:, i], t, axis=0)
+        what = f"support {at!r} (bearing displacement)"
+        if orders.size and orders[i] > 0:
+            fb = float(orders[i]) * fs
+    else:
+        x = ds.x.sel(node=at).values
+        y = ds.y.sel(node=at).values
+        u = np.zeros((t.size, 2))
+        u[:, 0], u[:, 1] = x, y
+        v = np.gradient(u, t, axis=0)
+        what = f"node {at!r}"
+    n = u.shape[1]
+    from ..bearings.model import DOF_NAMES
+
+    dofs = list(DOF_NAMES)[:n]
+    view = xr.Dataset({"u": (("time", "dof"), u), "v": (("time", "dof"), v),
+                       "speed": ("time", sp)},
+                      coords={"time": t, "dof": dofs}, attrs=attrs)
+    if kind == "flexible":
+        view.attrs["dofs"] = "planar"
+        view.attrs.setdefault("force_model", "flexible")
+    return view, fs, fb, what
 
 
 def _opt(name: str, cli: bool) -> str:
@@ -47,14 +157,18 @@ def _opt(name: str, cli: bool) -> str:
 
 
 def result_figure(ds, kind: str, dof: str = "uy", fmax: float | None = None, *,
-                  source: str | None = None, cli: bool = False):
+                  source: str | None = None, cli: bool = False, at: str | None = None):
     """The figure ``kind`` of a result (see :data:`RUN_KINDS`,
-    :data:`SWEEP_KINDS`, :data:`STUDY_KINDS`), as ``rebdyn plot`` draws it.
+    :data:`SWEEP_KINDS`, :data:`STUDY_KINDS`, :data:`BRANCH_KINDS`), as
+    ``rebdyn plot`` draws it.
 
     ``dof``: the degree of freedom (runs: ux, uy, and uz, theta_x, theta_y
     of 5-dof runs; sweeps and studies: uy, or ux for ``sweep``); ``fmax``:
-    the highest frequency shown (Hz). A kind that does not apply to the
-    result is refused with one line naming the kinds that do.
+    the highest frequency shown (Hz); ``at``: where in a ``[[supports]]`` run
+    (a support's name, default the first, or ``rotor``) or a flexible run (a
+    node: a support or ``diskN``, default the first disk), :func:`run_view`.
+    A kind that does not apply to the result is refused with one line naming
+    the kinds that do.
     """
     what = result_type(ds)
     if kind not in _PLOTS[what]:
@@ -64,10 +178,17 @@ def result_figure(ds, kind: str, dof: str = "uy", fmax: float | None = None, *,
     if fmax is not None and not (isinstance(fmax, int | float) and math.isfinite(fmax)
                                  and fmax > 0):
         raise InputError(f"{_opt('fmax', cli)} {fmax!r} is invalid: it must be a frequency > 0 Hz")
+    if at is not None and what != "run":
+        raise InputError(f"{_opt('at', cli)} {at!r} is invalid: it chooses a support or a node "
+                         f"of a run, and the result holds {_HOLDS[what]}")
     if what == "run":
-        return _run_figure(ds, kind, dof, fmax, cli)
+        return _run_figure(ds, kind, dof, fmax, cli, at)
     if what == "sweep":
         return _sweep_figure(ds, kind, dof, fmax, cli)
+    if what == "branches":
+        from .bifurcation_branches import branches_figure
+
+        return branches_figure(ds)
     return _study_figure(ds, dof, cli)
 
 
@@ -78,11 +199,16 @@ def _title(ds) -> str:
 
 
 def _case_name(ds) -> str:
+    import json
     import tomllib
 
     try:
         return tomllib.loads(ds.attrs.get("case_toml", ""))["case"]["name"]
-    except (KeyError, tomllib.TOMLDecodeError):
+    except (KeyError, TypeError, tomllib.TOMLDecodeError):
+        pass
+    try:  # [[supports]] results written before they recorded case_toml
+        return json.loads(ds.attrs.get("case_json", "{}"))["case"]["name"]
+    except (KeyError, TypeError, ValueError):
         return ""
 
 
@@ -96,42 +222,43 @@ def _check_dof(ds, dof: str, cli: bool) -> None:
                          "run (ux, uy only)")
 
 
-def run_spectrum(ds, dof: str = "uy", fmax: float | None = None, *, cli: bool = False):
-    """The amplitude spectrum of one degree of freedom of a run, with its
-    peaks labelled ``m fb ± n fs`` (:func:`rebdyn.analysis.spectrum`, Hann
-    window; fs, fb at the last saved speed; under a speed ramp only the
-    constant-speed end, or no labels), peaks sought up to ``fmax``
-    (default the larger of ``4 fb + 2 fs`` and ``10 fs``, at most the Nyquist
-    frequency): what ``rebdyn plot --kind spectrum`` draws."""
+def run_spectrum(ds, dof: str = "uy", fmax: float | None = None, *, cli: bool = False,
+                 at: str | None = None):
+    """The amplitude spectrum of one degree of freedom of a run (at ``at``,
+    :func:`run_view`), with its peaks labelled ``m fb ± n fs``
+    (:func:`rebdyn.analysis.spectrum`, Hann window; fs, fb at the last saved
+    speed; under a speed ramp only the constant-speed end, or no labels), peaks
+    sought up to ``fmax`` (default the larger of ``4 fb + 2 fs`` and ``10 fs``,
+    at most the Nyquist frequency): what ``rebdyn plot --kind spectrum`` draws."""
     from ..analysis.spectrum import spectrum
 
-    x, dt, fs, fb, top = _spectrum_input(ds, dof, fmax, cli)
+    view, fs, fb, _ = _view(ds, at, cli)
+    x, dt, top = _spectrum_input(view, dof, fmax, cli, fs, fb)
     # under a speed ramp only the constant-speed end is transformed and labelled
-    return spectrum(x, dt, fb=fb, fs=fs, fmax=top, speed=ds["speed"].values,
-                    t0=float(ds.time.values[0]))
+    return spectrum(x, dt, fb=fb, fs=fs, fmax=top, speed=view["speed"].values,
+                    t0=float(view.time.values[0]))
 
 
-def _spectrum_input(ds, dof, fmax, cli):
-    from ..analysis.summary import characteristic_frequencies
-
+def _view(ds, at, cli):
     if result_type(ds) != "run":
         raise InputError("a spectrum needs a run (time history): the dataset holds "
                          f"{_HOLDS[result_type(ds)]}")
-    _check_dof(ds, dof, cli)
-    t = ds.time.values
+    return run_view(ds, at, cli=cli)
+
+
+def _spectrum_input(view, dof, fmax, cli, fs, fb):
+    _check_dof(view, dof, cli)
+    t = view.time.values
     if t.size < 8:
         raise InputError("the result holds fewer than 8 saved points: too short for a "
                          "spectrum (run longer or with a shorter transient)")
-    f = characteristic_frequencies(ds)
-    fs, fb = f["fs"], f["fb"]
     dt = float(np.median(np.diff(t)))
     nyq = 0.5 / dt
-    top = min(nyq, fmax if fmax is not None else max(4.0 * fb + 2.0 * fs, 10.0 * fs))
-    return ds["u"].sel(dof=dof).values, dt, fs, fb, top
+    top = min(nyq, fmax if fmax is not None else max(4.0 * (fb or 0.0) + 2.0 * fs, 10.0 * fs))
+    return view["u"].sel(dof=dof).values, dt, top
 
 
-def _run_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
-    from ..analysis.summary import characteristic_frequencies
+def _run_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool, at=None):
     from .dynamics import (
         DOF_LABELS,
         plot_orbit,
@@ -141,34 +268,50 @@ def _run_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
         plot_time,
     )
 
-    _check_dof(ds, dof, cli)
-    f = characteristic_frequencies(ds)
-    fs, fb = f["fs"], f["fb"]
+    view, fs, fb, what = run_view(ds, at, cli=cli)
+    _check_dof(view, dof, cli)
     rpm = fs * 60.0
-    title = f"{_title(ds)}, {rpm:.0f} rpm"
+    w = np.abs(view["speed"].values)
+    speed = (f"{rpm:.0f} rpm" if np.allclose(w, w[-1], rtol=1e-9, atol=0.0) else
+             f"{w[0] * 30 / math.pi:.0f} to {rpm:.0f} rpm")
+    title = ", ".join(x for x in (_title(ds), what, speed) if x)
     if kind == "time":
-        ax = plot_time(ds, dof)
+        ax = plot_time(view, dof)
     elif kind == "orbit":
-        ax = plot_orbit(ds)
+        ax = plot_orbit(view)
     elif kind == "phase":
-        ax = plot_phase(ds, dof)
+        ax = plot_phase(view, dof)
     elif kind == "spectrum":
-        sp = run_spectrum(ds, dof, fmax, cli=cli)
-        top = _spectrum_input(ds, dof, fmax, cli)[-1]
+        sp = run_spectrum(ds, dof, fmax, cli=cli, at=at)
+        top = _spectrum_input(view, dof, fmax, cli, fs, fb)[-1]
         _, scale, unit = DOF_LABELS[dof]
         ax = plot_spectrum(sp, scale=scale, unit=unit, fmax=top)
-        title += f" (fs = {fs:.1f} Hz, fb = {fb:.1f} Hz)"
+        title += f" (fs = {fs:.1f} Hz" + (f", fb = {fb:.1f} Hz)" if fb else ")")
     else:  # poincare
+        from ..analysis.periods import run_forcing_period
         from ..analysis.poincare import poincare_section
 
-        t = ds.time.values
-        _, us, _ = poincare_section(t, ds["u"].values, ds["v"].values, 1.0 / fs, t0=t[0])
+        t = view.time.values
+        w = view["speed"].values
+        if np.allclose(w, w[-1], rtol=1e-12, atol=0.0):
+            fp = run_forcing_period(ds)
+            _, us, _ = poincare_section(t, view["u"].values, view["v"].values, fp.period,
+                                        t0=t[0])
+            once = fp.once
+        else:  # a speed ramp has no period: once per revolution of the shaft angle
+            from ..analysis.poincare import hermite_sample
+
+            theta = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))])
+            turns = np.arange(0.0, theta[-1], 2 * math.pi)
+            us, _ = hermite_sample(t, view["u"].values, view["v"].values,
+                                   np.interp(turns, theta, t))
+            once = "once per shaft revolution (speed ramp)"
         if len(us) < 1:
-            raise InputError("the result spans less than one shaft revolution: too short for a "
+            raise InputError("the result spans less than one forcing period: too short for a "
                              "Poincaré section")
-        ax = plot_orbit(ds, color="0.8")
+        ax = plot_orbit(view, color="0.8")
         plot_poincare(us[:, :2], ax=ax, color="C3")
-        ax.plot([], [], ".", color="C3", label=f"once per revolution ({len(us)} points)")
+        ax.plot([], [], ".", color="C3", label=f"{once} ({len(us)} points)")
         ax.legend(fontsize=7)
     ax.set_title(title, fontsize=9)
     fig = ax.figure
