@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from .analysis.supports_summary import supports_summary
 from .errors import InputError
 

@@ -7,9 +7,10 @@ static equilibrium of all supports with the compiled core's RK4 loop
 step), and returns an
 :class:`xarray.Dataset` with the rotor's ``u(time, dof)`` and ``v``, the
 shaft speed, and per support ``Fb(time, support, bdof)`` (the bearing load:
-the force of the shaft on the bearing; the bearing pushes the shaft with ``-Fb``), ``d(time, support, bdof)`` (its displacement
-``T(z) u - E h``) and ``h(time, support, hdof)`` (housing motion, 0 without
-a housing), with a ``support`` coordinate holding the names.
+the force of the shaft on the bearing; the bearing pushes the shaft with
+``-Fb``), ``d(time, support, bdof)`` (its displacement ``T(z) u - E h``)
+and ``h(time, support, hdof)`` (housing motion, 0 without a housing), with a
+``support`` coordinate holding the names.
 """
 
 from __future__ import annotations

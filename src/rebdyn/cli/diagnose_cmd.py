@@ -101,7 +101,8 @@ def diagnose_cmd(
     if duration < 3.0 / freqs.ftf:
         raise InputError(f"{where} holds {duration:.4g} s: the envelope spectrum must resolve "
                          f"the cage sidebands, FTF = {freqs.ftf:.4g} Hz, which needs at least "
-                         f"3/FTF = {3.0 / freqs.ftf:.4g} s (run.duration)")
+                         f"3/FTF = {3.0 / freqs.ftf:.4g} s saved (run.duration minus "
+                         "run.transient: lengthen run.duration or shorten run.transient)")
     fixed = _band(band, sig.fs) if band else None
     modes = {"on": True, "off": False, "auto": "auto"}
     if prewhiten not in modes:
