@@ -215,3 +215,13 @@ def test_bearing_frequencies_table_and_errors(cli):
     assert_one_line_error(cli("bearing", "6205", "--frequencies", "--speed", "1797",
                                  "--fy", "1 kN"), "--fy")
     assert json.loads(cli("bearing", "6205", "--fy", "1 kN", "--json").stdout)["load"]
+
+
+def test_too_short_names_what_is_saved(tmp_path, cli):
+    """The saved record is run.duration minus run.transient: the message names both
+    (issue 28: the docs' `--duration 0.3s` left 0.2501 s, refused naming run.duration only)."""
+    short = _run_dataset(_fault("outer")[:1200])
+    short.to_netcdf(tmp_path / "short.nc")
+    res = cli("diagnose", str(tmp_path / "short.nc"))
+    assert_one_line_error(res, "3/FTF")
+    assert "run.transient" in res.stderr and "saved" in res.stderr

@@ -15,7 +15,15 @@ from pydantic import ValidationError
 from ..bearings.bearing_file import pydantic_error, read_toml
 from ..errors import InputError
 from ..units import shown
-from .builtins import _builtin_files, builtin_data, builtin_names, builtin_text
+from .builtins import (
+    _builtin_files,
+    builtin_data,
+    builtin_kinds,
+    builtin_names,
+    builtin_text,
+    kind_commands,
+    known_cases,
+)
 from .overrides import apply_overrides
 from .schema import Case
 
@@ -120,15 +128,30 @@ def read_case(spec: str, overrides: list[str] | None = None) -> tuple[Case, Path
         data = tomllib.loads(builtin_text(spec))
         base = None
         where = f"case '{spec}'"
+    elif spec in builtin_kinds():
+        raise _not_single(f"case '{spec}'", builtin_kinds()[spec])
     elif spec.lower().endswith(".toml") or Path(spec).exists():
         data = read_toml(spec, "case file")
         base = Path(spec).resolve().parent
         where = str(spec)
+        if isinstance(data, dict) and "supports" in data:
+            raise _not_single(where, "[[supports]]")
+        rotor = data.get("rotor") if isinstance(data, dict) else None
+        if isinstance(rotor, dict) and ("ross" in rotor or "segments" in rotor):
+            raise _not_single(where, "flexible")
     else:
-        raise InputError(
-            f"case '{spec}' is neither a built-in case ({', '.join(builtin_names())}) nor a file"
-        )
+        raise InputError(f"case '{spec}' is neither a built-in case ({known_cases()}) nor a "
+                         "file")
     return case_from_mapping(apply_overrides(data, overrides), where), base
+
+
+def _not_single(where: str, kind: str) -> InputError:
+    """A case of another kind given to a command (or function) that reads
+    single-bearing cases only (``rebdyn sweep``, ``rebdyn continue``)."""
+    names = ", ".join(builtin_names())
+    return InputError(f"{where} is a {kind} case, and this command takes a single-bearing case "
+                      f"(one [bearing]: {names} or such a file); a {kind} case runs with "
+                      f"{kind_commands(kind)}")
 
 
 def case_to_toml(case: Case) -> str:

@@ -329,8 +329,15 @@ def case_show(name: str = typer.Argument(..., help="Built-in case name.")) -> No
     Example: rebdyn case show wang-zhu-2019 > my-case.toml
     """
     from ..cases import builtin_text
+    from ..cases.builtins import builtin_kinds
     from ..cases.supports import supports_builtin_text
 
+    if builtin_kinds().get(name) == "flexible":
+        from importlib import resources
+
+        path = resources.files("rebdyn") / "flexible" / "data" / f"{name}.toml"
+        sys.stdout.write(path.read_text(encoding="utf-8"))
+        return
     sys.stdout.write(supports_builtin_text(name) or builtin_text(name))
 
 
@@ -340,10 +347,9 @@ def case_list() -> None:
 
     Example: rebdyn case list
     """
-    from ..cases import builtin_names
-    from ..cases.supports import supports_builtin_names
+    from ..cases.builtins import builtin_kinds
 
-    for n in sorted(builtin_names() + supports_builtin_names()):
+    for n in builtin_kinds():  # single-bearing, [[supports]] and flexible
         print(n)
 
 
