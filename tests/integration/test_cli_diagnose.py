@@ -225,3 +225,48 @@ def test_too_short_names_what_is_saved(tmp_path, cli):
     res = cli("diagnose", str(tmp_path / "short.nc"))
     assert_one_line_error(res, "3/FTF")
     assert "run.transient" in res.stderr and "saved" in res.stderr
+
+
+def _supports_dataset(first_linear: bool = True) -> xr.Dataset:
+    """A result shaped like a [[supports]] run's: a housing acceleration per support,
+    the outer-race fault at 'drive-end' (a 6205), noise at 'A' (a linear support when
+    ``first_linear``: no bearing_A attribute), the rotor's u and v without a support."""
+    acc = _fault("outer")
+    n = acc.size
+    rng = np.random.default_rng(3)
+    a = np.zeros((n, 2, 2))
+    a[:, 0, :] = 0.3 * rng.standard_normal((n, 2))
+    a[:, 1, 1] = acc
+    ds = _run_dataset(acc)
+    ds = ds.drop_vars("Fb").assign(
+        a_housing=(("time", "support", "hdof"), a,
+                   {"units": "m/s^2", "long_name": "housing acceleration"}))
+    ds = ds.assign_coords(support=["A", "drive-end"], hdof=["x", "y"])
+    del ds.attrs["bearing"]
+    ds.attrs["bearing_drive-end"] = "6205"
+    if not first_linear:
+        ds.attrs["bearing_A"] = "6205"
+    return ds
+
+
+def test_diagnose_skips_a_linear_first_support(tmp_path, cli, cli_json):
+    """issue 28: a case whose first support is linear gave 'bearing 'A' is not in the
+    catalogue'; the default is the first rolling-bearing support, and a linear one
+    named with --bearing is refused with the reason."""
+    p = tmp_path / "sup.nc"
+    _supports_dataset().to_netcdf(p)
+    out = cli_json("diagnose", str(p))
+    assert out["support"] == "drive-end" and out["verdict"] == "outer-race"
+    res = cli("diagnose", str(p), "--bearing", "A")
+    assert_one_line_error(res, "support 'A'")
+    assert "linear" in res.stderr and "--bearing drive-end" in res.stderr
+    assert "catalogue" not in res.stderr
+
+
+def test_a_rotor_signal_with_bearing_on_a_supports_run(tmp_path, cli):
+    """--signal u:uy --bearing drive-end on a supports run said 'a single-bearing run'."""
+    p = tmp_path / "sup.nc"
+    _supports_dataset().to_netcdf(p)
+    res = cli("diagnose", str(p), "--signal", "u:uy", "--bearing", "drive-end")
+    assert_one_line_error(res, "--bearing 'drive-end' is invalid with the signal u")
+    assert "single-bearing" not in res.stderr and "rotor" in res.stderr

@@ -77,15 +77,27 @@ def _is_housing(ds, name: str) -> bool:
     return "support" in var.dims or "acc" in text
 
 
-def _pick_support(var, support: str | None, where: str):
+def _rolling(ds, names: list[str]) -> list[str]:
+    """The supports of a ``[[supports]]`` result that hold a rolling bearing (a
+    ``bearing_NAME`` attribute); all of them for a result that records none."""
+    rolling = [n for n in names if f"bearing_{n}" in ds.attrs]
+    return rolling or names
+
+
+def _pick_support(var, support: str | None, where: str, ds=None, name: str = ""):
     if "support" not in var.dims:
+        if support is not None and ds is not None and "support" in ds.coords:
+            raise InputError(f"--bearing {support!r} is invalid with the signal {name}: it "
+                             "belongs to the rotor, not to a support; diagnose a support's "
+                             "signal (the default, or --signal a_housing, Fb or d) or leave "
+                             "--bearing out")
         if support is not None:
             raise InputError(f"--bearing {support!r} is invalid: {where} has no support "
                              "coordinate (a single-bearing run); leave --bearing out")
         return var, None
     names = [str(s) for s in var["support"].values]
-    if support is None:
-        support = names[0]
+    if support is None:  # the first support with a rolling bearing
+        support = _rolling(ds, names)[0] if ds is not None else names[0]
     if support not in names:
         raise InputError(f"--bearing {support!r} is invalid: the supports of {where} are "
                          f"{', '.join(names)}")
@@ -143,12 +155,12 @@ def run_signal(ds, *, signal: str | None = None, support: str | None = None,
         if d not in _LATERAL and dof is None:
             d = "uy"
         x = np.gradient(v, t)
-        _, support = _pick_support(ds["v"], support, where)
+        _, support = _pick_support(ds["v"], support, where, ds, "a (dv/dt of the rotor's v)")
         return RunSignal(x, fs, f"rotor acceleration {d} (dv/dt of v, m/s^2)", support)
     if name not in ds.data_vars:
         raise InputError(f"--signal {signal!r} is invalid: {where} has no variable {name!r} "
                          f"(variables: {', '.join(map(str, ds.data_vars))}; a = dv/dt)")
-    var, support = _pick_support(ds[name], support, where)
+    var, support = _pick_support(ds[name], support, where, ds, name)
     if _time_dim(var) not in var.dims:
         raise InputError(f"--signal {signal!r} is invalid: {name} has no time dimension")
     x, d = _pick_direction(var, dof, ds, name)
@@ -192,6 +204,14 @@ def run_bearing(ds, support: str | None = None, where: str = "the result"):
         name = ds.attrs.get(f"bearing_{support}", ds.attrs.get("bearing"))
         if name:
             return catalogue.get(str(name))
+        if "support" in ds.coords:
+            names = [str(s) for s in ds["support"].values]
+            rolling = [n for n in names if f"bearing_{n}" in ds.attrs]
+            raise InputError(f"support {support!r} of {where} has no rolling bearing (a linear "
+                             "support: no elements, no defect frequencies): diagnose "
+                             + (f"--bearing {' or '.join(rolling)}" if rolling else
+                                "a run with a rolling bearing")
+                             + ", or give its geometry with --spec")
     text = ds.attrs.get("case_toml")
     if text:
         b = tomllib.loads(text).get("bearing", {})
