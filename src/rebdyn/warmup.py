@@ -129,8 +129,10 @@ def supports_tasks(full: bool = False) -> list[Task]:
     out = []
     for case in supports_builtin_names():
         sc = read_supports_case(case)[0]
-        shape = (f"{len(sc.supports)} supports, {sc.model.dofs}, "
-                 f"{sum(s.housing is not None for s in sc.supports)} housings")
+        from .numfmt import plural
+
+        shape = (f"{plural(len(sc.supports), 'support')}, {sc.model.dofs}, "
+                 f"{plural(sum(s.housing is not None for s in sc.supports), 'housing')}")
         own = sc.integrator.method
         for integrator in (list(dict.fromkeys([own, *METHODS])) if full else [own]):
             out.append(SupportsTask(case, "restoring", None, integrator, shape=shape))

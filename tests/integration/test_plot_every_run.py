@@ -123,3 +123,17 @@ def test_plot_a_flexible_run(tmp_path):
     assert np.ptp(fig.axes[0].lines[0].get_xdata()) == pytest.approx(10.0, rel=1e-3)  # um
     fig = result_figure(ds, "orbit", at="A")
     assert np.ptp(fig.axes[0].lines[0].get_xdata()) == pytest.approx(2.0, rel=1e-3)
+
+
+def test_plot_the_branches_of_continue(tmp_path):
+    """rebdyn plot did not open a `rebdyn continue --out` store."""
+    nc, png = tmp_path / "b.nc", tmp_path / "b.png"
+    res = rebdyn_here("continue", "balanced-rotor", "--range", "10000:10300", "--no-switch",
+                      "--max-points", "3", "--out", str(nc))
+    assert res.returncode == 0, res.stderr
+    res = rebdyn_here("plot", str(nc), "--kind", "bifurcation", "--out", str(png))
+    assert res.returncode == 0, res.stderr
+    assert png.stat().st_size > 1000
+    assert_one_line_error(rebdyn_here("plot", str(nc), "--kind", "orbit"), "bifurcation")
+    fig = result_figure(xr.load_dataset(nc), "bifurcation")
+    assert "balanced-rotor" in fig.axes[0].get_title()

@@ -37,13 +37,16 @@ def catalogue_cmd(
                 "bore": b.bore,
                 "outer_diameter": b.outer_diameter,
                 "width": b.width,
+                # the free contact angle (from the clearance) of a deep-groove bearing,
+                # the nominal angle of an angular-contact one, 0 for rollers (rad)
+                "contact_angle": float(b.contact_angle),
             }
         )
     if json_out:
         print_json({"bearings": rows})
         return
     print(f"{'designation':<14}{'type':<22}{'Z':>4}{'D/mm':>8}{'dm/mm':>8}{'Gr/um':>8}"
-          f"{'d x D x B / mm':>18}")
+          f"{'a/deg':>8}{'d x D x B / mm':>18}")
     for r in rows:
         dims = "x".join(
             "-" if r[k] is None else f"{r[k] * 1e3:g}" for k in ("bore", "outer_diameter", "width")
@@ -51,7 +54,7 @@ def catalogue_cmd(
         print(
             f"{r['designation']:<14}{r['type']:<22}{r['elements']:>4}"
             f"{r['element_diameter'] * 1e3:>8.3g}{r['pitch_diameter'] * 1e3:>8.4g}"
-            f"{r['clearance'] * 1e6:>8.3g}{dims:>18}"
+            f"{r['clearance'] * 1e6:>8.3g}{math.degrees(r['contact_angle']):>8.2f}{dims:>18}"
         )
 
 
@@ -136,6 +139,8 @@ def bearing_cmd(
     if quiet:
         return
     _print_table(b, model, res, omega)
+    if plot:
+        print(f"figure: {plot}")  # as rebdyn plot
 
 
 def _refuse_table_spec(spec: str) -> None:

@@ -43,14 +43,17 @@ def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_
           "deg")
     print(f"shaft {f.shaft * 60:.6g} rpm = {f.shaft:.6g} Hz (inner ring turning, outer fixed)")
     print(f"{'':<7}{'Hz':>10}{'x shaft':>10}  meaning")
+    element = "roller" if "roller" in str(b.type).lower() else "ball"
     for key, label, meaning in _NAMES:
+        meaning = meaning.replace("ball", element)
         print(f"{label:<7}{getattr(f, key):>10.4f}{mult[key]:>10.5f}  {meaning}")
 
 
 def diagnose_cmd(
     result: str = typer.Argument(..., help="A NetCDF result of rebdyn run (RUN.nc)."),
     bearing: str = typer.Option(None, "--bearing", help="The support to diagnose, for a "
-                                "result with a support coordinate (default: the first)."),
+                                "result with a support coordinate (default: the first with a "
+                                "rolling bearing)."),
     signal: str = typer.Option(None, "--signal", help="The variable to diagnose, NAME or "
                                "NAME:DIRECTION, e.g. u:uy (default: the housing acceleration, "
                                "else the rotor acceleration a = dv/dt along the load)."),

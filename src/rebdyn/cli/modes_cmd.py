@@ -102,14 +102,16 @@ def modes_cmd(
     if json_out:
         print_json(to_json(system, c, eq))
         return
-    print(f"static equilibrium ({system.dofs} DOFs, {len(system.supports)} supports):")
+    from ..numfmt import fixed, plural
+
+    print(f"static equilibrium ({system.dofs} DOFs, {plural(len(system.supports), 'support')}):")
     for i, s in enumerate(system.supports):
         W = eq.reactions[i]
         print(f"  {s.name:>12s}  z = {s.z * 1e3:8.2f} mm  Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N"
               f"  Mx = {W[3]:8.3f} N m  My = {W[4]:8.3f} N m")
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
     for m in c.modes[0]:
-        print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+        print(f"  {m.frequency:10.2f} Hz  zeta = {fixed(m.damping_ratio)}  {m.whirl:8s}  {m.kind}")
     missing = len(system.dof_names()) - len(c.modes[0])
     if missing > 0:
         print(f"  ({missing} of {len(system.dof_names())} DOFs give no mode: no stiffness there "

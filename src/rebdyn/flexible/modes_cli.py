@@ -68,15 +68,17 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
         print_json(to_json(system, lin, c))
         return
     nodes = system.rotor.nodes
-    print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, {len(system.supports)} "
-          "supports):")
+    from ..numfmt import fixed, plural
+
+    print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, "
+          f"{plural(len(system.supports), 'support')}):")
     for i, s in enumerate(system.supports):
         W = lin.reactions[i]
         print(f"  {s.name:>12s}  node {s.node:3d} (z = {nodes[s.node] * 1e3:8.2f} mm)  "
               f"Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N")
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
     for m in c.modes[0][:max(count, 1)]:
-        print(f"  {m.frequency:10.2f} Hz  zeta = {m.damping_ratio:.4f}  {m.whirl:8s}  {m.kind}")
+        print(f"  {m.frequency:10.2f} Hz  zeta = {fixed(m.damping_ratio)}  {m.whirl:8s}  {m.kind}")
     if c.critical_speeds:
         print("critical speeds:")
         for x in c.critical_speeds:
