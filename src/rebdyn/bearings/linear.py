@@ -161,6 +161,10 @@ def _coef_si(value, dim: str, key: str) -> float:
     ``dim`` (N/m, N s/m; N, N s per rad for translation-tilt terms; N m, N m s
     per rad for tilt-tilt terms)."""
     if isinstance(value, str):
+        try:  # a bare number, even quoted, is SI (the unit rule, docs/cli.md)
+            return _coef_si(float(value), dim, key)
+        except ValueError:
+            pass
         units = {"stiffness": "N/m", "damping": "N*s/m", "force": "N", "force_time": "N*s",
                  "moment": "N*m", "moment_time": "N*m*s"}[dim]
         return _pint_si(value, units, key)

@@ -81,12 +81,24 @@ def derived_toml(base: str, name: str, keep: tuple[str, ...] | None = None,
     return tomli_w.dumps(out)
 
 
+#: keys of other case kinds that a single-bearing case does not have: where they apply
+ELSEWHERE = {
+    ("loads", "gravity"): "gravity applies in [[supports]] and flexible cases (docs/supports.md, "
+                          "docs/flexible.md); in a single-bearing case include the rotor's "
+                          "weight in the bearing load [loads] fy",
+}
+
+
 def _case_error(exc: ValidationError, data: dict, where: str) -> InputError:
     """One line for the first pydantic error, naming the key as the user wrote
     it: the location keeps only the keys present in the case (pydantic adds the
     names of union branches, ``loads.fy.float``), and a section that is not a
     table says so instead of naming a pydantic model."""
     err = exc.errors()[0]
+    loc = tuple(str(p) for p in err["loc"])
+    if err["type"] == "extra_forbidden" and loc in ELSEWHERE:
+        return InputError(f"{where}: {'.'.join(loc)} = {shown(err.get('input'))} is not a key "
+                          f"of a single-bearing case: {ELSEWHERE[loc]}")
     if err["type"] in ("value_error", "extra_forbidden", "missing"):
         return pydantic_error(exc, where)
     node, keys = data, []

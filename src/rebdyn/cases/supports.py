@@ -279,6 +279,10 @@ def _rotor(t: RotorTable):
     if (t.transverse_inertia is None) != (t.polar_inertia is None):
         raise InputError("rotor: give both transverse_inertia and polar_inertia, or neither")
     if t.transverse_inertia is not None:
+        if t.shaft_diameter is not None:
+            raise InputError(f"rotor.shaft_diameter = {t.shaft_diameter!r} has no effect with "
+                             "transverse_inertia and polar_inertia given (it only sets the "
+                             "inertias of a solid shaft of the mass): remove one or the other")
         return Rotor(m, to_si(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
                      to_si(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
     d = to_si(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
@@ -300,6 +304,10 @@ def _bearing(i: int, t: SupportTable, base, speed: float):
         if t.clearance is not None or t.centrifugal:
             raise InputError(f"{k}.linear has no clearance and no centrifugal loading: "
                              "remove clearance/centrifugal")
+        if "cage_angle" in t.model_fields_set:
+            raise InputError(f"{k}.cage_angle = {t.cage_angle!r} has no effect: a linear "
+                             f"support ({t.name!r}) has no rolling elements and no cage; "
+                             "remove it")
         return linear_bearing(t.linear, name=t.name, where=f"{k}.linear")
     try:
         section = BearingSection(designation=t.designation, file=t.file, table=t.table,
@@ -359,8 +367,26 @@ def build_supported_rotor(case: SupportsCase, base: Path | None = None, dofs: st
                                   _si(p.amount, "kg*m", f"unbalance.planes[{j}].amount"),
                                   to_si(p.angle, "angle", f"unbalance.planes[{j}].angle"))
                    for j, p in enumerate(case.unbalance.planes))
-    return SupportedRotor(rotor, supports, loads, dofs or case.model.dofs, ends, planes,
+    dofs = dofs or case.model.dofs
+    for i, t in enumerate(case.supports):
+        _linear_in_dofs(f"supports[{i}].linear", t.linear, dofs)
+    return SupportedRotor(rotor, supports, loads, dofs, ends, planes,
                           case.damping.alpha, case.damping.beta)
+
+
+def _linear_in_dofs(key: str, coefficients: dict | None, dofs: str) -> None:
+    """A linear coefficient that couples a direction outside the DOF set would be
+    dropped without a word: refuse it (kzz in ``lateral``, the tilts in ``planar``)."""
+    from ..supports import DOF_SETS
+
+    kept = {"xyzab"[i] for i in DOF_SETS.get(dofs, range(5))}
+    names = {"z": "axial z", "a": "tilt theta_x", "b": "tilt theta_y"}
+    for name, value in (coefficients or {}).items():
+        out = [c for c in str(name)[1:3] if c in names and c not in kept]
+        if out and value not in (0, 0.0, "0"):
+            raise InputError(f"{key}.{name} = {value!r} has no effect in the '{dofs}' DOF set, "
+                             f"which has no {names[out[0]]} direction: remove it, or set "
+                             "model.dofs = 'all'" + ("" if out[0] == "z" else " or 'lateral'"))
 
 
 def supported_rotor_from_case(case, base: Path | None = None, dofs: str | None = None):
