@@ -270,3 +270,29 @@ def test_a_rotor_signal_with_bearing_on_a_supports_run(tmp_path, cli):
     res = cli("diagnose", str(p), "--signal", "u:uy", "--bearing", "drive-end")
     assert_one_line_error(res, "--bearing 'drive-end' is invalid with the signal u")
     assert "single-bearing" not in res.stderr and "rotor" in res.stderr
+
+
+def test_the_figure_names_units_and_shows_both_faults_on_a_shared_line():
+    """issue 28: the envelope-spectrum axis had no unit, and 3 BPFO (323 Hz on a 6205 at
+    1797 rpm, within a bin of 2 BPFI) was marked in the BPFI colour only."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.colors import to_rgba
+
+    from rebdyn.diagnostics import diagnose_signal
+    from rebdyn.diagnostics.plot import plot_diagnosis, signal_unit
+
+    d = diagnose_signal(_fault("outer"), FS, _freqs())
+    unit = signal_unit("rotor acceleration uy (dv/dt of v, m/s^2)")
+    assert unit == "m/s^2"
+    fig = plot_diagnosis(_fault("outer"), FS, d, "t", unit=unit)
+    ax = fig.axes[-1] if "envelope" in fig.axes[-1].get_title() else fig.axes[2]
+    assert "(m/s^2)" in ax.get_ylabel() and "m/s^2" in fig.axes[0].get_ylabel()
+    shared = [m for m in d.matches if abs(m.frequency - 3 * _freqs().bpfo) < 2.0]
+    assert {m.fault for m in shared} == {"bpfo", "bpfi"}  # the case of the issue
+    rings = [ln for ln in ax.lines if ln.get_marker() == "o"
+             and abs(ln.get_xdata()[0] - shared[0].frequency) < 2.0]
+    colours = {to_rgba(ln.get_color()) for ln in rings}
+    assert colours == {to_rgba("tab:red"), to_rgba("tab:blue")}
+    assert len({ln.get_markersize() for ln in rings}) == 2  # one ring inside the other

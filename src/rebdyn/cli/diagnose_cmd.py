@@ -159,10 +159,10 @@ def _plot(sig, d, path, title):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..diagnostics.plot import plot_diagnosis
+    from ..diagnostics.plot import plot_diagnosis, signal_unit
     from ..plotting.bearing import save_figure
 
-    fig = plot_diagnosis(sig.x, sig.fs, d, title)
+    fig = plot_diagnosis(sig.x, sig.fs, d, title, unit=signal_unit(sig.description))
     save_figure(fig, path)
     plt.close(fig)
 

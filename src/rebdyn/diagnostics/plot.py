@@ -16,8 +16,23 @@ _COLOURS = {"bpfo": "tab:red", "bpfi": "tab:blue", "bsf2": "tab:green"}
 _LABELS = {"bpfo": "BPFO", "bpfi": "BPFI", "bsf2": "2xBSF"}
 
 
-def plot_diagnosis(x, fs: float, d: Diagnosis, title: str = ""):
-    """A matplotlib figure of three panels for a :class:`Diagnosis` of signal ``x``."""
+def signal_unit(description: str) -> str:
+    """The unit at the end of a signal's description, ``"... (m/s^2)"`` or
+    ``"... (dv/dt of v, m/s^2)"``; "" when it names none.
+
+    >>> signal_unit("rotor acceleration uy (dv/dt of v, m/s^2)"), signal_unit("x")
+    ('m/s^2', '')
+    """
+    text = description.strip()
+    if not text.endswith(")") or "(" not in text:
+        return ""
+    return text[text.rindex("(") + 1:-1].split(",")[-1].strip()
+
+
+def plot_diagnosis(x, fs: float, d: Diagnosis, title: str = "", unit: str = ""):
+    """A matplotlib figure of three panels for a :class:`Diagnosis` of signal ``x``
+    (in ``unit``: the envelope spectrum is then in ``unit^4``, the squared magnitude
+    of the spectrum of the squared envelope)."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(3, 1, figsize=(9, 10), constrained_layout=True)
@@ -26,7 +41,7 @@ def plot_diagnosis(x, fs: float, d: Diagnosis, title: str = ""):
     ax = axes[0]
     ax.plot(t, x[:n], lw=0.6, color="0.6")
     ax.set_xlabel("time / s")
-    ax.set_ylabel("signal (grey)")
+    ax.set_ylabel(f"signal / {unit} (grey)" if unit else "signal (grey)")
     ax.set_title(title or "signal")
     twin = ax.twinx()
     twin.plot(t, bandpass(x, fs, d.band)[:n], lw=0.6, color="tab:orange")
@@ -59,17 +74,24 @@ def plot_diagnosis(x, fs: float, d: Diagnosis, title: str = ""):
     top = max(getattr(f, a) for _, a, _ in FAULTS.values()) * (HARMONICS + 0.7)
     keep = (es.frequency > 0) & (es.frequency <= top)
     ax.plot(es.frequency[keep], es.power[keep], lw=0.7, color="k")
-    for fault, (name, attr, _) in FAULTS.items():
+    for k, (fault, (name, attr, _)) in enumerate(FAULTS.items()):
+        # interleaved dashes: where harmonics of two faults coincide (3 BPFO = 2 BPFI
+        # within a bin on a 6205) both colours show
         for h in range(1, HARMONICS + 1):
-            ax.axvline(h * getattr(f, attr), color=_COLOURS[fault], ls=":", lw=1,
+            ax.axvline(h * getattr(f, attr), color=_COLOURS[fault], lw=1.2,
+                       ls=(2 * k, (2, 2 * (len(FAULTS) - 1))),
                        label=f"{_LABELS[fault]} ({name})" if h == 1 else None)
+    marked: dict[int, int] = {}
     for m in d.matches:
         i = int(np.argmin(np.abs(es.frequency - m.frequency)))
+        j = min((k for k in marked if abs(k - i) <= 2), default=i)  # the same line
+        n = marked[j] = marked.get(j, -1) + 1  # a second fault on it: a larger ring
         ax.plot(es.frequency[i], es.power[i], "x" if m.shaft_harmonic else "o", mfc="none",
-                color=_COLOURS[m.fault])
+                ms=6 + 5 * n, mew=1.2, color=_COLOURS[m.fault])
     ax.set_yscale("log")
     ax.set_xlabel("frequency / Hz")
-    ax.set_ylabel("squared envelope spectrum")
+    ax.set_ylabel(f"squared envelope spectrum / ({unit})$^4$" if unit else
+                  "squared envelope spectrum")
     ax.set_title(f"squared envelope spectrum in {d.band[0]:.0f}-{d.band[1]:.0f} Hz: "
                  f"verdict {d.verdict}")
     ax.legend(loc="upper right", fontsize=8)
