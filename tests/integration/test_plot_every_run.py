@@ -137,3 +137,23 @@ def test_plot_the_branches_of_continue(tmp_path):
     assert_one_line_error(rebdyn_here("plot", str(nc), "--kind", "orbit"), "bifurcation")
     fig = result_figure(xr.load_dataset(nc), "bifurcation")
     assert "balanced-rotor" in fig.axes[0].get_title()
+
+
+def test_study_legend_names_the_units(tmp_path):
+    """The legend said `loads.fy = 2000` (N, SI); a clearance read 6e-05."""
+    import json
+
+    sp = np.array([8000.0, 9000.0, 10000.0]) * math.pi / 30
+    ds = xr.Dataset({"pp_uy": (("point", "speed"), np.full((2, 3), 1e-6)),
+                     "kind": (("point", "speed"), np.full((2, 3), "period-1", dtype=object))},
+                    coords={"point": [0, 1], "speed": ("speed", sp, {"units": "rad/s"}),
+                            "loads.fy": ("point", [2000.0, 5000.0], {"units": "N"}),
+                            "bearing.clearance": ("point", [6e-5, 4e-5], {"units": "m"}),
+                            "speed.shaft": ("point", [sp[0], sp[1]], {"units": "rad/s"})},
+                    attrs={"study_hash": "x", "study_keys": json.dumps(
+                        ["loads.fy", "bearing.clearance", "speed.shaft"])})
+    fig = result_figure(ds, "sweep")
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels[0] == "loads.fy = 2000 N, bearing.clearance = 60 um, speed.shaft = 8000 rpm"
+    assert labels[1].startswith("loads.fy = 5000 N, bearing.clearance = 40 um")
+    fig.savefig(tmp_path / "study.png")

@@ -398,12 +398,30 @@ def _sweep_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
 _LEGEND_MAX = 12
 
 
+#: how a study setting held in SI is shown in a legend: SI unit -> (factor, shown unit)
+_SHOWN = {"rad/s": (30.0 / math.pi, "rpm"), "rad": (180.0 / math.pi, "deg"),
+          "m": (1e6, "um"), "N": (1.0, "N"), "N*m": (1.0, "N m"), "s": (1.0, "s"),
+          "kg": (1.0, "kg"), "kg*m**2": (1.0, "kg m^2")}
+
+
+def _with_unit(value: float, unit: str | None) -> str:
+    """``2000 N``, ``11000 rpm`` (from rad/s), ``60 um`` (from m): a study setting
+    in SI shown in the unit a user writes."""
+    if not unit:
+        return f"{value:.4g}"
+    factor, shown = _SHOWN.get(str(unit).replace(" ", "*"), (1.0, str(unit)))
+    if shown == "um" and abs(value) >= 1e-3:
+        factor, shown = 1e3, "mm"
+    return f"{value * factor:.4g} {shown}"
+
+
 def _point_label(ds, keys: list[str], i: int) -> str:
     parts = []
     for k in keys:
         if k in ds.coords:
             v = ds[k].values[i]
-            parts.append(f"{k} = {v:.4g}" if isinstance(v, float | np.floating) else f"{k} = {v}")
+            parts.append(f"{k} = {_with_unit(float(v), ds[k].attrs.get('units'))}"
+                         if isinstance(v, float | np.floating) else f"{k} = {v}")
     return ", ".join(parts) or f"point {i}"
 
 
