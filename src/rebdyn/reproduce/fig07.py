@@ -142,6 +142,7 @@ def fig07(out: Path, settings: Settings) -> dict:
                 "failed_points": int(failed[i, j].sum()),
                 "peaks_up": _peaks(fb, up),
             }
+        label_crossings(ax)
         ax.set_title(label, fontsize=10)
         ax.legend(fontsize=7)
         measured["models"][label] = entry
@@ -160,12 +161,51 @@ _MARKS = {"fs": ":", "fb": "-", "2fb": "--", "fb/2": "-."}
 
 def _mark_crossings(ax, crossings, color) -> None:
     """A vertical line at each crossing of fs, fb, 2fb, fb/2 with a linear
-    natural frequency (the x axis is fb), named at the top of the panel."""
+    natural frequency (the x axis is fb); its name is kept for
+    :func:`label_crossings`, which writes them all at the top of the panel."""
+    marks = ax.__dict__.setdefault("_rebdyn_crossings", [])
     for c in crossings:
         if c["line"] in _MARKS:
             ax.axvline(c["fb"], color=color, ls=_MARKS[c["line"]], lw=0.7, alpha=0.6)
-            ax.text(c["fb"], 1.0, c["line"], transform=ax.get_xaxis_transform(), color=color,
-                    fontsize=6, rotation=90, ha="right", va="top")
+            marks.append((float(c["fb"]), c["line"], color))
+
+
+#: the narrowest gap between two names of a row, as a fraction of the panel's width
+LABEL_GAP = 0.022
+#: the height of a row of names, as a fraction of the panel's height
+ROW_HEIGHT = 0.085
+
+
+def stagger(xs, gap: float) -> list[int]:
+    """The row of each of the positions ``xs``: the first row (0) unless a name
+    already there is closer than ``gap``, then the next free one.
+
+    >>> stagger([1.0, 1.01, 1.5, 1.02], 0.05)
+    [0, 1, 0, 2]
+    """
+    last: list[list[float]] = []
+    rows = []
+    for x in xs:
+        r = 0
+        while r < len(last) and any(abs(x - y) < gap for y in last[r]):
+            r += 1
+        if r == len(last):
+            last.append([])
+        last[r].append(x)
+        rows.append(r)
+    return rows
+
+
+def label_crossings(ax) -> None:
+    """The names of the crossings marked on ``ax`` (:func:`_mark_crossings`), at the
+    top, rotated; names closer than ``LABEL_GAP`` of the width go one row lower, so
+    that none overlaps another (issue 28)."""
+    marks = sorted(ax.__dict__.get("_rebdyn_crossings", []))
+    lo, hi = ax.get_xlim()
+    rows = stagger([x for x, _, _ in marks], LABEL_GAP * (hi - lo))
+    for (x, name, color), r in zip(marks, rows, strict=True):
+        ax.text(x, 1.0 - r * ROW_HEIGHT, name, transform=ax.get_xaxis_transform(),
+                color=color, fontsize=6, rotation=90, ha="right", va="top")
 
 
 def _peaks(fb, y, shown: int = 4) -> list:
