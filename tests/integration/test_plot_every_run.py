@@ -123,6 +123,13 @@ def test_plot_a_flexible_run(tmp_path):
     assert np.ptp(fig.axes[0].lines[0].get_xdata()) == pytest.approx(10.0, rel=1e-3)  # um
     fig = result_figure(ds, "orbit", at="A")
     assert np.ptp(fig.axes[0].lines[0].get_xdata()) == pytest.approx(2.0, rel=1e-3)
+    # the summary (issue 28, item 4) shows each node over whole revolutions (10 of 1/fs)
+    s = ds.rebdyn.summary()
+    assert s["window"]["periods"] == 10
+    radius = {n["name"]: n["largest_radius"] for n in s["nodes"]}
+    assert radius == pytest.approx({"A": 1e-6, "B": 1e-6, "disk0": 5e-6}, rel=1e-3)
+    mean_y = {n["name"]: n["mean"][1] for n in s["nodes"]}
+    assert all(abs(m + 2e-6) < 1e-9 for m in mean_y.values())
 
 
 def test_plot_the_branches_of_continue(tmp_path):
