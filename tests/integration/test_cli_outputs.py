@@ -228,7 +228,9 @@ def test_x_loaded_summary_shows_the_x_force(tmp_path):
     text = rebdyn_here(*args, cwd=tmp_path)
     assert text.returncode == 0, text.stderr
     js = json.loads(rebdyn_here(*args, "--json", cwd=tmp_path).stdout)
-    line = next(ln for ln in text.stdout.splitlines() if ln.startswith("bearing force:"))
+    from rebdyn.cli.run_cmds import LOAD_LABEL  # "bearing load (shaft on bearing)"
+
+    line = next(ln for ln in text.stdout.splitlines() if ln.startswith(f"{LOAD_LABEL}:"))
     mean_x = js["bearing_force"]["mean"][0]
     assert f"x {js['bearing_force']['min'][0]:.1f} .. {js['bearing_force']['max'][0]:.1f} N " \
            f"(mean {mean_x:.1f})" in line
