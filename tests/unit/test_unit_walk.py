@@ -109,7 +109,7 @@ OTHER_OPTIONS = {
     "reproduce": {"--out", "--quick", "--only", "--workers", "--quiet", "--bands", "--seed"},
     "sweep": {"--direction", "--out", "--model", "--reading", "--steps-per-rev", "--set",
               "--workers", "--csv", "--json", "--quiet"},
-    "plot": {"--kind", "--dof", "--out", "--quiet"},
+    "plot": {"--kind", "--dof", "--at", "--out", "--quiet"},
     "study": {"--out", "--scheduler", "--workers", "--batch", "--retry-failed",
               "--tls-ca-file", "--tls-cert", "--tls-key", "--set", "--json", "--quiet"},
     "modes": {"--dofs", "--plot", "--set", "--json", "--shapes"},
