@@ -182,6 +182,11 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
                              f"{snr:g} dB" if snr is not None else f"{noise:g} m/s^2 rms"),
                    "snr_db": np.nan_to_num(snr_db.ravel(), posinf=999.0),
                    "noise_seed": int(noise_seed)})
+    # each support's element-pass order fb / fs (0: a linear support), for the forcing
+    # period of the steady statistics (rebdyn.analysis.periods)
+    ds["pass_order"] = ("support", np.array([s.pass_order for s in system.supports]),
+                        {"units": "1", "long_name": "element-pass frequency over shaft "
+                         "frequency (0: no cage dependence)"})
     return ds
 
 

@@ -238,3 +238,84 @@ def test_bearing_frequencies_table_and_errors(cli):
     # an angle the load solution would silently ignore
     assert_one_line_error(cli("bearing", "6205", "--fy", "1 kN", "--contact-angle", "0"),
                           "without --frequencies")
+
+
+def test_too_short_names_what_is_saved(tmp_path, cli):
+    """The saved record is run.duration minus run.transient: the message names both
+    (issue 28: the docs' `--duration 0.3s` left 0.2501 s, refused naming run.duration only)."""
+    short = _run_dataset(_fault("outer")[:1200])
+    short.to_netcdf(tmp_path / "short.nc")
+    res = cli("diagnose", str(tmp_path / "short.nc"))
+    assert_one_line_error(res, "3/FTF")
+    assert "run.transient" in res.stderr and "saved" in res.stderr
+
+
+def _supports_dataset(first_linear: bool = True) -> xr.Dataset:
+    """A result shaped like a [[supports]] run's: a housing acceleration per support,
+    the outer-race fault at 'drive-end' (a 6205), noise at 'A' (a linear support when
+    ``first_linear``: no bearing_A attribute), the rotor's u and v without a support."""
+    acc = _fault("outer")
+    n = acc.size
+    rng = np.random.default_rng(3)
+    a = np.zeros((n, 2, 2))
+    a[:, 0, :] = 0.3 * rng.standard_normal((n, 2))
+    a[:, 1, 1] = acc
+    ds = _run_dataset(acc)
+    ds = ds.drop_vars("Fb").assign(
+        a_housing=(("time", "support", "hdof"), a,
+                   {"units": "m/s^2", "long_name": "housing acceleration"}))
+    ds = ds.assign_coords(support=["A", "drive-end"], hdof=["x", "y"])
+    del ds.attrs["bearing"]
+    ds.attrs["bearing_drive-end"] = "6205"
+    if not first_linear:
+        ds.attrs["bearing_A"] = "6205"
+    return ds
+
+
+def test_diagnose_skips_a_linear_first_support(tmp_path, cli, cli_json):
+    """issue 28: a case whose first support is linear gave 'bearing 'A' is not in the
+    catalogue'; the default is the first rolling-bearing support, and a linear one
+    named with --bearing is refused with the reason."""
+    p = tmp_path / "sup.nc"
+    _supports_dataset().to_netcdf(p)
+    out = cli_json("diagnose", str(p))
+    assert out["support"] == "drive-end" and out["verdict"] == "outer-race"
+    res = cli("diagnose", str(p), "--bearing", "A")
+    assert_one_line_error(res, "support 'A'")
+    assert "linear" in res.stderr and "--bearing drive-end" in res.stderr
+    assert "catalogue" not in res.stderr
+
+
+def test_a_rotor_signal_with_bearing_on_a_supports_run(tmp_path, cli):
+    """--signal u:uy --bearing drive-end on a supports run said 'a single-bearing run'."""
+    p = tmp_path / "sup.nc"
+    _supports_dataset().to_netcdf(p)
+    res = cli("diagnose", str(p), "--signal", "u:uy", "--bearing", "drive-end")
+    assert_one_line_error(res, "--bearing 'drive-end' is invalid with the signal u")
+    assert "single-bearing" not in res.stderr and "rotor" in res.stderr
+
+
+def test_the_figure_names_units_and_shows_both_faults_on_a_shared_line():
+    """issue 28: the envelope-spectrum axis had no unit, and 3 BPFO (323 Hz on a 6205 at
+    1797 rpm, within a bin of 2 BPFI) was marked in the BPFI colour only."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.colors import to_rgba
+
+    from rebdyn.diagnostics import diagnose_signal
+    from rebdyn.diagnostics.plot import plot_diagnosis, signal_unit
+
+    d = diagnose_signal(_fault("outer"), FS, _freqs())
+    unit = signal_unit("rotor acceleration uy (dv/dt of v, m/s^2)")
+    assert unit == "m/s^2"
+    fig = plot_diagnosis(_fault("outer"), FS, d, "t", unit=unit)
+    ax = fig.axes[-1] if "envelope" in fig.axes[-1].get_title() else fig.axes[2]
+    assert "(m/s^2)" in ax.get_ylabel() and "m/s^2" in fig.axes[0].get_ylabel()
+    shared = [m for m in d.matches if abs(m.frequency - 3 * _freqs().bpfo) < 2.0]
+    assert {m.fault for m in shared} == {"bpfo", "bpfi"}  # the case of the issue
+    rings = [ln for ln in ax.lines if ln.get_marker() == "o"
+             and abs(ln.get_xdata()[0] - shared[0].frequency) < 2.0]
+    colours = {to_rgba(ln.get_color()) for ln in rings}
+    assert colours == {to_rgba("tab:red"), to_rgba("tab:blue")}
+    assert len({ln.get_markersize() for ln in rings}) == 2  # one ring inside the other

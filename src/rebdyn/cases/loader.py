@@ -17,12 +17,13 @@ from ..errors import InputError
 from ..units import shown
 from .builtins import (
     _builtin_files,
-    all_builtin_names,
-    all_builtin_text,
     builtin_data,
+    builtin_kinds,
     builtin_names,
     builtin_text,
-    single_bearing_only,
+    case_kind,
+    kind_commands,
+    known_cases,
 )
 from .overrides import apply_overrides
 from .schema import Case
@@ -81,12 +82,24 @@ def derived_toml(base: str, name: str, keep: tuple[str, ...] | None = None,
     return tomli_w.dumps(out)
 
 
+#: keys of other case kinds that a single-bearing case does not have: where they apply
+ELSEWHERE = {
+    ("loads", "gravity"): "gravity applies in [[supports]] and flexible cases (docs/supports.md, "
+                          "docs/flexible.md); in a single-bearing case include the rotor's "
+                          "weight in the bearing load [loads] fy",
+}
+
+
 def _case_error(exc: ValidationError, data: dict, where: str) -> InputError:
     """One line for the first pydantic error, naming the key as the user wrote
     it: the location keeps only the keys present in the case (pydantic adds the
     names of union branches, ``loads.fy.float``), and a section that is not a
     table says so instead of naming a pydantic model."""
     err = exc.errors()[0]
+    loc = tuple(str(p) for p in err["loc"])
+    if err["type"] == "extra_forbidden" and loc in ELSEWHERE:
+        return InputError(f"{where}: {'.'.join(loc)} = {shown(err.get('input'))} is not a key "
+                          f"of a single-bearing case: {ELSEWHERE[loc]}")
     if err["type"] in ("value_error", "extra_forbidden", "missing"):
         return pydantic_error(exc, where)
     node, keys = data, []
@@ -128,19 +141,28 @@ def read_case(spec: str, overrides: list[str] | None = None) -> tuple[Case, Path
         data = tomllib.loads(builtin_text(spec))
         base = None
         where = f"case '{spec}'"
-    elif spec in all_builtin_names():
-        data, base, where = tomllib.loads(all_builtin_text(spec)), None, f"case '{spec}'"
+    elif spec in builtin_kinds():
+        raise _not_single(f"case '{spec}'", builtin_kinds()[spec])
     elif spec.lower().endswith(".toml") or Path(spec).exists():
         data = read_toml(spec, "case file")
         base = Path(spec).resolve().parent
         where = str(spec)
+        kind = case_kind(data) if isinstance(data, dict) else "single"
+        if kind != "single":
+            raise _not_single(where, {"supports": "[[supports]]", "flexible": "flexible"}[kind])
     else:
-        raise InputError(
-            f"case '{spec}' is neither a built-in case ({', '.join(all_builtin_names())}) nor "
-            "a file"
-        )
-    single_bearing_only(data, where)
+        raise InputError(f"case '{spec}' is neither a built-in case ({known_cases()}) nor a "
+                         "file")
     return case_from_mapping(apply_overrides(data, overrides), where), base
+
+
+def _not_single(where: str, kind: str) -> InputError:
+    """A case of another kind given to a command (or function) that reads
+    single-bearing cases only (``rebdyn sweep``, ``rebdyn continue``)."""
+    names = ", ".join(builtin_names())
+    return InputError(f"{where} is a {kind} case, and this command takes a single-bearing case "
+                      f"(one [bearing]: {names} or such a file); a {kind} case runs with "
+                      f"{kind_commands(kind)}")
 
 
 def case_to_toml(case: Case) -> str:

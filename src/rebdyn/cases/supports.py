@@ -352,6 +352,10 @@ def _rotor(t: RotorTable):
         return sr.rotor, sr.ends
     m = si(t.mass, "mass", "rotor.mass")
     if t.transverse_inertia is not None:
+        if t.shaft_diameter is not None:
+            raise InputError(f"rotor.shaft_diameter = {t.shaft_diameter!r} has no effect with "
+                             "transverse_inertia and polar_inertia given (it only sets the "
+                             "inertias of a solid shaft of the mass): remove one or the other")
         return Rotor(m, si(t.transverse_inertia, "inertia", "rotor.transverse_inertia"),
                      si(t.polar_inertia, "inertia", "rotor.polar_inertia")), None
     d = si(t.shaft_diameter or "30 mm", "length", "rotor.shaft_diameter")
@@ -374,8 +378,8 @@ def _linear(k: str, t, dofs: str | None):
             if (i not in keep or j not in keep) and si_linear(value, key, where) != 0.0:
                 left = ", ".join(("ux", "uy", "uz", "theta_x", "theta_y")[d] for d in range(5)
                                  if d not in keep)
-                raise InputError(f"{where}.{key} = {value!r} has no effect with dofs = "
-                                 f"{dofs!r} (it leaves out {left}): remove it, or use dofs = "
+                raise InputError(f"{where}.{key} = {value!r} has no effect in the {dofs!r} DOF "
+                                 f"set, which leaves out {left}: remove it, or use dofs = "
                                  "'all'")
     return model
 

@@ -58,7 +58,9 @@ def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_
     print(f"contact angle {math.degrees(f.contact_angle):g} deg: {why}")
     print(f"shaft {f.shaft * 60:.6g} rpm = {f.shaft:.6g} Hz (inner ring turning, outer fixed)")
     print(f"{'':<7}{'Hz':>10}{'x shaft':>10}  meaning")
+    element = "roller" if "roller" in str(b.type).lower() else "ball"
     for key, label, meaning in _NAMES:
+        meaning = meaning.replace("ball", element)
         print(f"{label:<7}{getattr(f, key):>10.4f}{mult[key]:>10.5f}  {meaning}")
 
 
@@ -74,7 +76,8 @@ def diagnose_cmd(
                               "say: g, m/s^2 (acceleration), mm/s (velocity) or um "
                               "(displacement; both differentiated to acceleration)."),
     bearing: str = typer.Option(None, "--bearing", help="The support to diagnose, for a "
-                                "result with a support coordinate (default: the first)."),
+                                "result with a support coordinate (default: the first with a "
+                                "rolling bearing)."),
     signal: str = typer.Option(None, "--signal", help="The variable to diagnose, NAME or "
                                "NAME:DIRECTION, e.g. u:uy (default: the housing acceleration, "
                                "else the rotor acceleration a = dv/dt along the load)."),
@@ -146,7 +149,8 @@ def diagnose_cmd(
     if duration < 3.0 / freqs.ftf:
         raise InputError(f"{where} holds {duration:.4g} s: the envelope spectrum must resolve "
                          f"the cage sidebands, FTF = {freqs.ftf:.4g} Hz, which needs at least "
-                         f"3/FTF = {3.0 / freqs.ftf:.4g} s (run.duration)")
+                         f"3/FTF = {3.0 / freqs.ftf:.4g} s saved (run.duration minus "
+                         "run.transient: lengthen run.duration or shorten run.transient)")
     fixed = _band(band, sig.fs) if band else None
     modes = {"on": True, "off": False, "auto": "auto"}
     if prewhiten not in modes:
@@ -273,10 +277,10 @@ def _plot(sig, d, path, title):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..diagnostics.plot import plot_diagnosis
+    from ..diagnostics.plot import plot_diagnosis, signal_unit
     from ..plotting.bearing import save_figure
 
-    fig = plot_diagnosis(sig.x, sig.fs, d, title)
+    fig = plot_diagnosis(sig.x, sig.fs, d, title, unit=signal_unit(sig.description))
     save_figure(fig, path)
     plt.close(fig)
 

@@ -115,10 +115,11 @@ def modes_cmd(
         return
     from ..bearings.averaging import LINEARISATION
     from ..flexible.modes_cli import critical_line, mode_line
+    from ..numfmt import plural
 
     print(LINEARISATION.format(points=points))
-    print(f"static equilibrium ({system.dofs} DOFs, {len(system.supports)} supports), force on "
-          "each bearing (the load it carries; the shaft feels the opposite):")
+    print(f"static equilibrium ({system.dofs} DOFs, {plural(len(system.supports), 'support')}), "
+          "force on each bearing (the load it carries; the shaft feels the opposite):")
     for i, s in enumerate(system.supports):
         W = eq.reactions[i]
         print(f"  {s.name:>12s}  z = {s.z * 1e3:8.2f} mm  Fx = {W[0]:10.2f} N  Fy = {W[1]:10.2f} N"

@@ -100,8 +100,15 @@ def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
     info = summary(system, kw["speed"], cycle_points)
     if simulate_run:
         ds = simulate(system, **kw)
+        import tomli_w
+
+        from ..analysis.supports_summary import flexible_summary
+
+        ds.attrs["case_name"] = str(c.case.get("name", case))  # rebdyn plot's title
+        ds.attrs["case_toml"] = tomli_w.dumps(c.model_dump(exclude_none=True))
         info["dt"] = ds.attrs["dt"]
         info["steps"] = int(round(kw["t_end"] / ds.attrs["dt"]))
+        info["response"] = flexible_summary(ds)
         if out is not None:
             from ..io import save_dataset
 
@@ -124,6 +131,16 @@ def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
         typer.echo(mode_line(r) + f"  full {r['full_frequency']:10.2f} Hz "
                    f"({100 * r['error']:+.3f} %)")
     if simulate_run:
+        fl = info["response"]
+        w = fl["window"]
+        typer.echo(f"response over {w['rule']}, {w['start']:.6g} to {w['end']:.6g} s:")
+        for nd in fl["nodes"]:
+            at = (f" at {nd['speed_at_largest'] * 30 / math.pi:.6g} rpm"
+                  if not w["periods"] else "")
+            typer.echo(f"  {nd['name']:<8} mean x {nd['mean'][0] * 1e6:.4g}, y "
+                       f"{nd['mean'][1] * 1e6:.4g} um; peak-to-peak x "
+                       f"{nd['peak_to_peak'][0] * 1e6:.4g}, y {nd['peak_to_peak'][1] * 1e6:.4g} "
+                       f"um; largest radius {nd['largest_radius'] * 1e6:.4g} um{at}")
         where = f" written to {out}" if out is not None else ""
         typer.echo(f"{info['steps']} steps of {info['dt']:.4g} s{where}")
 

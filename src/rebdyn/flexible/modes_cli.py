@@ -19,7 +19,9 @@ def mode_line(m: dict) -> str:
     share = m.get("shares", {}).get(m["kind"])
     of = "potential" if m["kind"] == "bending" else "kinetic"
     tail = f" ({100 * share:.0f} % of the {of} energy)" if share is not None else ""
-    return (f"  {m['frequency']:10.2f} Hz  zeta = {m['damping_ratio']:.4f}  {m['whirl']:8s}  "
+    from ..numfmt import fixed
+
+    return (f"  {m['frequency']:10.2f} Hz  zeta = {fixed(m['damping_ratio'])}  {m['whirl']:8s}  "
             f"{m['kind']}{tail}")
 
 
@@ -105,9 +107,12 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
         print_json(to_json(system, lin, c))
         return
     nodes = system.rotor.nodes
+    from ..numfmt import plural
+
     print(LINEARISATION.format(points=lin.cycle_points))
-    print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, {len(system.supports)} "
-          "supports), force on each bearing (the load it carries; the shaft feels the opposite):")
+    print(f"static equilibrium (flexible rotor, {len(nodes)} nodes, "
+          f"{plural(len(system.supports), 'support')}), force on each bearing (the load it "
+          "carries; the shaft feels the opposite):")
     for sup in to_json(system, lin, c)["static"]["supports"]:
         print(static_line(sup))
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
