@@ -108,8 +108,13 @@ def test_paper_case_as_one_support(capsys):
     assert len(sup) == 1 and sup[0]["z"] == 0.0
     np.testing.assert_allclose(sup[0]["displacement"], plan.system.u_static, rtol=1e-10,
                                atol=1e-18)
+    from rebdyn.bearings.averaging import cycle_tangent
+
     m = plan.system.rotor.mass
-    want = sorted(math.sqrt(k / m) / (2 * math.pi) for k in plan.system.kbar[:2])
+    # the one linearisation of rebdyn modes: the converged cycle tangent (not the system's
+    # kbar, the time run's Rayleigh input over the case's cycle_points)
+    kt = cycle_tangent(plan.system.bearing, plan.system.loads, plan.system.phi0).stiffness
+    want = sorted(math.sqrt(k / m) / (2 * math.pi) for k in np.diag(kt)[:2])
     got = sorted(x["frequency"] for x in d["modes"] if x["speed"] == 0.0)
     # C = alpha M + beta Kbar: the damped frequency w_n sqrt(1 - zeta^2)
     a, b = plan.system.alpha, plan.system.beta

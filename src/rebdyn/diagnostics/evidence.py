@@ -50,6 +50,9 @@ import numpy as np
 from .envelope import EnvelopeSpectrum, bandpass
 from .frequencies import BearingFrequencies
 
+#: harmonics of each fault frequency examined (rebdyn.diagnostics.verdict reads it here)
+HARMONICS = 3
+
 __all__ = ["FamilyEvidence", "weigh", "FAMILIES", "DOMINANCE", "COMB_SIDEBANDS",
            "SAME_BINS", "envelope_amplitude"]
 
@@ -110,8 +113,6 @@ def _supported(lines, hidden: set[int], df: float, carrier: bool = False) -> tup
 
 
 def _comb(rate: float, fr: float, f: np.ndarray) -> np.ndarray:
-    from .verdict import HARMONICS
-
     hs = np.arange(1, HARMONICS + 2)
     ks = np.arange(-COMB_SIDEBANDS, COMB_SIDEBANDS + 1)
     return (hs[:, None] * rate + ks[None, :] * fr).ravel()

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from .envelope import EnvelopeSpectrum, check_signal, squared_envelope_spectrum
-from .evidence import weigh
+from .evidence import HARMONICS, weigh
 from .frequencies import BearingFrequencies
 from .kurtogram import Kurtogram, fast_kurtogram
 from .prewhiten import cepstrum_prewhiten
@@ -39,8 +39,6 @@ __all__ = ["Match", "Diagnosis", "diagnose_signal", "find_matches", "verdict_of"
 #: about 1 bin in 60000: exp(-ln 2 10^1.2) = 1.7e-5; at 10 dB, 1 in 1000, one healthy
 #: synthetic record in 80 showed a false inner-race match)
 THRESHOLD_DB = 12.0
-#: harmonics of each fault frequency examined
-HARMONICS = 3
 #: harmonics (of the first HARMONICS) needed without a sideband
 MIN_HARMONICS = 2
 #: search half-width about each expected line, relative (slip of 1-2 % moves the

@@ -25,6 +25,8 @@ def _split(line: str, delim: str | None) -> list[str]:
 
 
 def read(path) -> RawRecord:
+    """Every column of a CSV record (a time column or the rate given with --fs); the
+    delimiter found by the standard library's csv.Sniffer."""
     try:
         with open(path, encoding="utf-8-sig") as fh:
             lines = [ln for ln in fh.read().splitlines() if ln.strip()

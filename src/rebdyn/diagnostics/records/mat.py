@@ -79,6 +79,8 @@ def _scalar(v) -> float | None:
 
 
 def read(path) -> RawRecord:
+    """Every numeric vector of a MATLAB .mat file (v5 through SciPy's io.loadmat, v7.3
+    through h5py), with any RPM scalar as the speed."""
     flat = _flat(path)
     scalars = {k: s for k, v in flat.items() if (s := _scalar(v)) is not None}
     chans, speeds = {}, {}

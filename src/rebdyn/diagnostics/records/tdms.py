@@ -11,6 +11,7 @@ __all__ = ["read"]
 
 
 def read(path) -> RawRecord:
+    """Every channel of a TDMS file, by npTDMS, with its wf_increment as the rate."""
     try:
         from nptdms import TdmsFile
     except ImportError:

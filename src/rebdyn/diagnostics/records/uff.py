@@ -17,6 +17,7 @@ _KIND_SI = {8: "m", 11: "m/s", 12: "m/s^2"}
 
 
 def read(path) -> RawRecord:
+    """Every UFF 58 function (time data) of a universal file, by pyuff."""
     try:
         import pyuff
     except ImportError:

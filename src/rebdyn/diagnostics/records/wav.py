@@ -12,6 +12,7 @@ __all__ = ["read"]
 
 
 def read(path) -> RawRecord:
+    """Every channel of a WAV file, by SciPy's io.wavfile, at its own rate."""
     from scipy.io import wavfile
 
     try:
