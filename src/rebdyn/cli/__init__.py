@@ -20,6 +20,7 @@ from . import (
     modes_cmd,
     plot_cmd,
     reproduce_cmd,
+    response_cmd,
     run_cmds,
     study_cmd,
     sweep_cmd,
@@ -49,6 +50,7 @@ sweep_cmd.register(app)
 plot_cmd.register(app)
 study_cmd.register(app)
 modes_cmd.register(app)
+response_cmd.register(app)
 continue_cmd.register(app)
 warmup_cmd.register(app)
 diagnose_cmd.register(app)
