@@ -255,7 +255,7 @@ def test_cli_modes_on_the_builtin_flexible_case(tmp_path, capsys):
     assert len(out["speeds"]) == 25
     m0 = [m for m in out["modes"] if m["speed"] == 0.0]
     assert set(m0[0]) == {"speed", "frequency", "damping_ratio", "whirl", "kind", "whirl_ratio",
-                          "shares"}
+                          "shares", "log_decrement"}
     assert any(x["line"] == "1x" and x["whirl"] == "forward" for x in out["critical_speeds"])
     assert camp.stat().st_size > 1000 and shapes.stat().st_size > 1000
     assert main(["modes", "flexible-rotor", "--dofs", "planar"]) == 2

@@ -55,7 +55,7 @@ def test_json_static_lever_rule_and_translational_mode(tmp_path, capsys):
     assert sup[1]["displacement"][1] == pytest.approx(RB / 1e7, rel=1e-9)
     assert d["speeds"] == pytest.approx(np.linspace(0, 6000, 4) * math.pi / 30)
     assert set(d["modes"][0]) == {"speed", "frequency", "damping_ratio", "whirl", "kind",
-                                  "whirl_ratio", "shares"}
+                                  "whirl_ratio", "shares", "log_decrement"}
     # asymmetric supports couple x with theta_y: det(K - w^2 M) = 0 at rest
     k, Ib = 1e7, 0.2
     K = np.array([[2 * k, k * (a + b)], [k * (a + b), k * (a * a + b * b)]])

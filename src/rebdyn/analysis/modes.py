@@ -38,6 +38,7 @@ left out.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -49,7 +50,15 @@ from ..supports import SupportedRotor
 
 __all__ = ["LinearSystem", "Mode", "linearise", "modes_at", "campbell", "campbell_from",
            "Campbell", "unbalance_response", "whirl_direction", "whirl_tolerance",
-           "track_modes", "track_kinds", "mac"]
+           "track_modes", "track_kinds", "mac", "log_decrement"]
+
+
+def log_decrement(zeta: float) -> float:
+    """The logarithmic decrement ``2 pi zeta / sqrt(1 - zeta^2)`` of a mode of damping ratio
+    ``zeta``: the log of the ratio of successive peaks of its free decay, ``ln(x_k /
+    x_{k+1}) = 2 pi |Re lambda| / Im lambda`` (``inf`` for ``zeta >= 1``)."""
+    z = float(zeta)
+    return 2 * math.pi * z / math.sqrt(1 - z * z) if z < 1 else math.inf
 
 
 @dataclass(frozen=True)
@@ -70,10 +79,11 @@ class LinearSystem:
 
 @dataclass(frozen=True)
 class Mode:
-    """One mode at one speed (SI): ``frequency`` Hz, ``damping_ratio``,
-    ``whirl`` (forward, backward, planar or none), ``kind``, ``eigenvalue`` (rad/s) and
-    the complex ``shape`` over the system DOFs; ``whirl_ratio`` (see the module's
-    "Whirl") and ``shares``, the energy share of each kind (the largest gives ``kind``)."""
+    """One mode at one speed (SI): ``frequency`` Hz, ``damping_ratio`` (and its
+    ``log_decrement``), ``whirl`` (forward, backward, planar or none), ``kind``,
+    ``eigenvalue`` (rad/s) and the complex ``shape`` over the system DOFs; ``whirl_ratio``
+    (see the module's "Whirl") and ``shares``, the energy share of each kind (the largest
+    gives ``kind``)."""
 
     speed: float
     frequency: float
@@ -90,9 +100,15 @@ class Mode:
         """The energy share behind ``kind``."""
         return float(self.shares.get(self.kind, float("nan")))
 
+    @property
+    def log_decrement(self) -> float:
+        """:func:`log_decrement` of ``damping_ratio``."""
+        return log_decrement(self.damping_ratio)
+
     def to_dict(self) -> dict:
         return {"speed": float(self.speed), "frequency": float(self.frequency),
-                "damping_ratio": float(self.damping_ratio), "whirl": self.whirl,
+                "damping_ratio": float(self.damping_ratio),
+                "log_decrement": self.log_decrement, "whirl": self.whirl,
                 "kind": self.kind, "whirl_ratio": float(self.whirl_ratio),
                 "shares": {k: float(v) for k, v in self.shares.items()}}
 

@@ -33,20 +33,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .modes import log_decrement
 
 __all__ = ["ResponseModel", "Response", "rigid_model", "flexible_model", "steady_response",
            "ellipse", "peaks", "required_margin", "verdict", "log_decrement"]
 
 #: the minor over the major semi-axis below which an orbit is a straight line
 PLANAR = 1e-9
-
-
-def log_decrement(zeta: float) -> float:
-    """The logarithmic decrement ``2 pi zeta / sqrt(1 - zeta^2)`` of a mode of damping ratio
-    ``zeta`` (the log of the ratio of successive peaks of its free decay); ``inf`` for
-    ``zeta >= 1``."""
-    z = float(zeta)
-    return 2 * math.pi * z / math.sqrt(1 - z * z) if z < 1 else math.inf
 
 
 @dataclass(frozen=True, eq=False)

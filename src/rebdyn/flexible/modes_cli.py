@@ -13,16 +13,19 @@ DEFAULT_SPEEDS = "0:20000:41"
 
 
 def mode_line(m: dict) -> str:
-    """One printed mode (``Mode.to_dict()``): frequency, damping ratio, whirl, kind and the
+    """One printed mode (``Mode.to_dict()``): frequency, damping ratio, logarithmic decrement
+    (``2 pi zeta / sqrt(1 - zeta^2)``), whirl, kind and the
     energy share behind the kind (bending: of the potential energy; the others: of the
     kinetic energy)."""
     share = m.get("shares", {}).get(m["kind"])
     of = "potential" if m["kind"] == "bending" else "kinetic"
     tail = f" ({100 * share:.0f} % of the {of} energy)" if share is not None else ""
+    from ..analysis.modes import log_decrement
     from ..numfmt import fixed
 
-    return (f"  {m['frequency']:10.2f} Hz  zeta = {fixed(m['damping_ratio'])}  {m['whirl']:8s}  "
-            f"{m['kind']}{tail}")
+    dec = m.get("log_decrement", log_decrement(m["damping_ratio"]))
+    return (f"  {m['frequency']:10.2f} Hz  zeta = {fixed(m['damping_ratio'])}  log dec = "
+            f"{fixed(dec)}  {m['whirl']:8s}  {m['kind']}{tail}")
 
 
 def critical_line(x: dict) -> str:
