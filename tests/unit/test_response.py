@@ -224,3 +224,36 @@ def test_flexible_response_is_the_existing_unbalance_response(capsys):
     assert d["stations"]["disk0"]["x"]["amplitude"][0] == pytest.approx(abs(disk[0]), rel=1e-9)
     assert d["stations"]["disk0"]["y"]["phase"][0] == pytest.approx(
         math.degrees(np.angle(disk[1])), abs=1e-6)
+
+
+@pytest.mark.parametrize("model", ["classical", "paper"])
+def test_single_bearing_case_is_one_support_with_its_eccentricity(model):
+    """A single-[bearing] case: the forcing of its eccentricity eps is a plane of m eps at
+    90 deg at the centre of mass (rebdyn.rotor: the mass centre on +y at shaft angle 0, turning
+    with the shaft); the paper model adds its negative stiffness -m w^2 in x and y."""
+    import dataclasses
+
+    from rebdyn.cases.loader import read_case
+    from rebdyn.cases.supports import supported_rotor_from_case
+    from rebdyn.cli.response_cmd import response_model
+
+    sets = [f"unbalance.model='{model}'"]
+    got, _ = response_model("wang-zhu-2019", sets)
+    c, base = read_case("wang-zhu-2019", sets)
+    system = supported_rotor_from_case(c, base)
+    m, eps = system.rotor.mass, c.unbalance.si("eccentricity")
+    plane = UnbalancePlane(0.0, m * eps, math.pi / 2)
+    lin = linearise(dataclasses.replace(system, unbalance=(plane,)))
+    w = np.array([3000.0, 9000.0]) * math.pi / 30
+    ours = steady_response(got, w).X["com"]
+    if model == "classical":
+        ref = steady_response(rigid_model(lin), w).X["com"]
+    else:
+        n = lin.mass.shape[0]
+        ref = []
+        for s in w:
+            D = (lin.stiffness - s * s * (lin.mass + m * np.diag([1.0, 1.0] + [0.0] * (n - 2)))
+                 + 1j * s * (lin.damping + lin.gyroscopic(s)))
+            ref.append(lin.layout.P[:2] @ np.linalg.solve(D, lin.layout.P.T @ plane.forcing(s)))
+    np.testing.assert_allclose(ours, np.array(ref), rtol=1e-10)
+    assert np.all(np.abs(ours) > 0)
