@@ -147,8 +147,7 @@ def _peak_line(x: dict) -> str:
     else:
         where = f"{x['position']} the operating range by {x['margin']:.1f} %"
     if v == "undetermined":
-        why = ("no half-power points on both sides (the range ends or the next peak "
-               "rises first): AF not determined")
+        why = "AF not found (no half-power point on one side)"
     elif x["required"] == 0.0:
         why = "AF < 2.5: no margin required"
     elif x["required"] is None:

@@ -21,13 +21,16 @@ def bode_figure(resp, title: str, peaks=(), operating=None):
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(8.0, 6.0),
                                    gridspec_kw={"height_ratios": [2, 1]})
     n = resp.speeds * RPM
+    colour = {}
     for name, Z in resp.X.items():
         major, _, _ = resp.orbit(name)
         (line,) = ax1.semilogy(n, np.where(major > 0, major, np.nan) * 1e6, label=name)
         ax2.plot(n, np.degrees(np.angle(Z[:, 0])), color=line.get_color())
+        colour[name] = line.get_color()
     first = True
     for p in peaks:
-        ax1.plot(p["speed"] * RPM, p["amplitude"] * 1e6, "kv", ms=6,
+        ax1.plot(p["speed"] * RPM, p["amplitude"] * 1e6, "v", ms=7, mec="k",
+                 color=colour.get(p.get("station"), "k"),
                  label="critical speed (peak)" if first else None)
         first = False
     if operating is not None:
