@@ -172,8 +172,10 @@ def response_cmd(
     cycle_points: int = typer.Option(None, "--cycle-points", help="Cage angles per "
                                      "element-pass cycle of the bearings' averaged tangent."),
 ) -> None:
-    """Linearised steady unbalance response: amplitude, phase and orbit at stations, critical
-    speeds with amplification factors and API 684 separation margins.
+    """Linearised unbalance response, critical speeds, amplification factors, API 684 margins.
+
+    Amplitude, phase and orbit ellipse at the stations (supports, housings, centre of mass,
+    a flexible rotor's disks and named nodes); docs/supports.md, "Unbalance response".
 
     Example: rebdyn response two-bearing-rotor --speeds 2000:12000:201 --operating 9000:10000
     """
