@@ -257,3 +257,33 @@ def test_single_bearing_case_is_one_support_with_its_eccentricity(model):
             ref.append(lin.layout.P[:2] @ np.linalg.solve(D, lin.layout.P.T @ plane.forcing(s)))
     np.testing.assert_allclose(ours, np.array(ref), rtol=1e-10)
     assert np.all(np.abs(ours) > 0)
+
+
+def test_housings_two_mass_closed_form_and_polar(tmp_path, capsys):
+    """Each support in a housing (mass mh, kh and ch to ground), a static unbalance at the
+    centre of mass: by symmetry the rotor m on 2 k1 over one housing 2 mh on 2 kh, 2 ch,
+    ``[[2k1 - m w^2, -2k1], [-2k1, 2k1 + 2kh - 2mh w^2 + 2 i w ch]] [X, H] = [U w^2, 0]``;
+    the support station is the shaft (absolute), ``NAME/housing`` the housing."""
+    k1, kh, mh, ch = 1e7, 5e6, 2.0, 400.0
+    house = (f'housing = {{ mass = "{mh} kg", kxx = "{kh} N/m", kyy = "{kh} N/m", '
+             f'cxx = "{ch} N s/m", cyy = "{ch} N s/m" }}')
+    text = CASE.format(c=0.0, unbalance=UNB).replace(
+        'cyy = "0.0 N*s/m" }\n', 'cyy = "0.0 N*s/m" }\n' + house + "\n")
+    assert text.count("housing") == 2
+    p = tmp_path / "housed.toml"
+    p.write_text(text)
+    polar = tmp_path / "p.png"
+    assert main(["response", str(p), "--speeds", "3000:15000:25", "--json",
+                 "--polar", str(polar)]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert polar.stat().st_size > 1000
+    for i, w in enumerate(d["speeds"]):
+        D = np.array([[2 * k1 - 10.0 * w * w, -2 * k1],
+                      [-2 * k1, 2 * k1 + 2 * kh - 2 * mh * w * w + 2j * w * ch]])
+        X, H = np.linalg.solve(D, [1e-4 * w * w, 0.0])
+        for name in ("A", "B", "com"):
+            assert d["stations"][name]["major"][i] == pytest.approx(abs(X), rel=1e-9)
+        for name in ("A/housing", "B/housing"):
+            assert d["stations"][name]["major"][i] == pytest.approx(abs(H), rel=1e-9)
+            assert d["stations"][name]["x"]["phase"][i] == pytest.approx(
+                math.degrees(np.angle(H)), abs=1e-6)
