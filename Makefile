@@ -40,7 +40,7 @@ demo: $(PRIMED)
 # the tests on every core (pytest-xdist; tests/integration/cli_helpers.py's
 # default_sigint for the children its workers would otherwise start deaf to Ctrl-C)
 test: $(PRIMED)
-	$(BIN)/python -m pytest -q -n auto --dist worksteal
+	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=30
 
 # the same suite under the randomized hypothesis profile with ten times the examples
 # (tests/hypothesis_profiles.py): run before a change lands; `make test` is derandomized

@@ -83,8 +83,14 @@ def sweep_speeds(spec, key: str = "--speeds", bare: str = "rad/s") -> np.ndarray
     from .cases import parse_speed_list
 
     if isinstance(spec, str) and ":" not in spec:  # a comma list, or one speed
+        text = spec
         items = [s.strip() for s in spec.split(",") if s.strip()]
         spec = [f"{s} rpm" if _is_number(s) else s for s in items]
+        try:
+            parse_speed_list(spec, key=key)
+        except InputError as e:
+            raise InputError(f"{key} {text!r} is invalid: give 'START:STOP:COUNT' in rpm or a "
+                             f"comma list of speeds ({str(e).split(': ', 1)[-1]})") from None
     elif isinstance(spec, int | float) and not isinstance(spec, bool):
         spec = [float(spec)]
     elif isinstance(spec, np.ndarray):

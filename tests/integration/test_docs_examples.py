@@ -114,6 +114,8 @@ def test_shell_examples_run(commands, tmp_path, monkeypatch):
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPLBACKEND", "Agg")
+    # the docs' commands run from the repository's root: its test data where they name it
+    (tmp_path / "tests").symlink_to(ROOT / "tests", target_is_directory=True)
     for cmd in commands:
         reason = next((why for key, why in NOT_RUN.items() if key in cmd), None)
         if reason:

@@ -60,7 +60,9 @@ def test_report_sections(quick):
     assert "No band study in this run" in text
     # Fig. 7 against the linear analysis: the natural frequencies and crossings
     assert "### Fig. 7 against the linear analysis" in text
-    assert "| 3 kN | 1089, 2412 | linear |" in text
+    # the converged cycle tangent (rebdyn.bearings.averaging, 256 points): 1086.8, 2411.3 Hz;
+    # the plain mean over 64 angles before it gave 1089, 2412 (docs/supports.md)
+    assert "| 3 kN | 1087, 2411 | linear |" in text
 
 
 def test_reproduce_bad_input(tmp_path):

@@ -163,12 +163,12 @@ def test_study_result_plots_as_a_sweep(tmp_path, extra):
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("Shaft speed / rpm", "peak-to-peak $u_y$ / µm")
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     if extra:
-        assert labels == ["loads.fy = 2000, up", "loads.fy = 2000, down",
-                          "loads.fy = 3000, up", "loads.fy = 3000, down"]
+        assert labels == ["loads.fy = 2000 N, up", "loads.fy = 2000 N, down",
+                          "loads.fy = 3000 N, up", "loads.fy = 3000 N, down"]
         y = ds.pp_uy.sel(direction="down").isel(point=1).values
         np.testing.assert_allclose(ax.lines[3].get_data()[1], y * 1e6)
     else:
-        assert labels == ["loads.fy = 2000", "loads.fy = 3000"]
+        assert labels == ["loads.fy = 2000 N", "loads.fy = 3000 N"]
         np.testing.assert_allclose(ax.lines[1].get_data()[1], ds.pp_uy.values[1] * 1e6)
     np.testing.assert_allclose(ax.lines[0].get_data()[0], [20000, 24000])
     s = ds.rebdyn.summary()

@@ -61,7 +61,7 @@ def test_case_defect_errors_are_one_line():
     assert "\n" not in str(e.value)
     sc.supports[0].defects = [{"kind": "outer", "width": "0.6 mm", "depth": "1 um",
                                "angel": "0 deg"}]
-    with pytest.raises(InputError, match="unknown key 'angel'"):
+    with pytest.raises(InputError, match=r"unknown key 'supports\[0\]\.defects\[0\]\.angel'"):
         build_supported_rotor(sc, base)
 
 
@@ -183,13 +183,14 @@ def test_cli_run_then_diagnose_picks_the_housing_accelerometer(tmp_path, capsys)
 
 
 @pytest.mark.parametrize("edit,match", [
-    ({"snr": 20.0, "noise": "1 m/s^2"}, "not both"),
-    ({"sampling_rate": "0 Hz"}, "sampling_rate"),
+    (["measurement.snr=20", 'measurement.noise="1 m/s^2"'], "not both"),
+    (['measurement.sampling_rate="0 Hz"'], "sampling_rate"),
 ])
 def test_measurement_refusals(edit, match):
-    sc, base = read_supports_case("6205-healthy")
-    sc.measurement = sc.measurement.model_copy(update=edit)
+    """Refused where the case is read (the reader validates [measurement]), as by rebdyn
+    run and case check."""
     with pytest.raises(InputError, match=match):
+        sc, base = read_supports_case("6205-healthy", edit)
         plan_supports(sc, base)
 
 

@@ -198,4 +198,5 @@ def test_warmup_runs_the_supports_builtins_as_rebdyn_run_does():
                 sc.supports, sc.rotor, sc.model, sc.measurement, sc.speed)
             assert c.integrator.steps_per_revolution == sc.integrator.steps_per_revolution
             assert (to_si(c.run.duration, "time", "d") < to_si(sc.run.duration, "time", "d"))
-            assert t.shape.startswith(f"{len(sc.supports)} supports, {sc.model.dofs}")
+            n = len(sc.supports)
+            assert t.shape.startswith(f"{n} support{'s' * (n != 1)}, {sc.model.dofs}")

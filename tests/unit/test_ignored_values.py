@@ -57,20 +57,20 @@ def _refused(rc, err, *fragments):
 
 def test_shaft_diameter_beside_the_inertias(tmp_path, capsys):
     rc, _, err = check(tmp_path, capsys, rotor='shaft_diameter = "30 mm"')
-    _refused(rc, err, "rotor.shaft_diameter", "no effect", "transverse_inertia")
+    _refused(rc, err, "rotor: shaft_diameter = '30 mm'", "no effect", "transverse_inertia")
 
 
 @pytest.mark.parametrize("key", ["kzz", "czz"])
 def test_an_axial_coefficient_in_the_lateral_dof_set(tmp_path, capsys, key):
     rc, _, err = check(tmp_path, capsys, linear=f', {key} = "1e6"')
-    _refused(rc, err, f"supports[0].linear.{key}", "'lateral' DOF set", "axial z")
+    _refused(rc, err, f"supports[0].linear.{key}", "'lateral' DOF set", "uz")
     rc, _, err = check(tmp_path, capsys, dofs="all", linear=', kzz = "1e6"')
     assert rc == 0, err  # in 'all' it restrains uz
 
 
 def test_cage_angle_on_a_linear_support(tmp_path, capsys):
     rc, _, err = check(tmp_path, capsys, support='cage_angle = "30 deg"')
-    _refused(rc, err, "supports[0].cage_angle", "no effect", "linear", "no cage")
+    _refused(rc, err, "supports[0]: cage_angle = '30 deg'", "no effect", "linear", "no cage")
 
 
 def test_a_bare_stiffness_is_newton_per_metre():

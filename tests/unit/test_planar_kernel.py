@@ -71,5 +71,9 @@ def test_crowned_rollers_keep_the_slice_kernel(nu306):
     a = simulate(s, 0.005, RK4(steps_per_rev=128), SaveAt(every=8), dofs="planar")
     b = simulate(s, 0.005, RK4(steps_per_rev=128), SaveAt(every=8), dofs="all")
     c = simulate(flat, 0.005, RK4(steps_per_rev=128), SaveAt(every=8), dofs="planar")
-    assert np.array_equal(a.u.values[:, :2], b.u.values[:, :2])
+    # equal to rounding: the slice sums of a crowned roller set leave a moment of rounding
+    # size (the 5-DOF run tilts by ~5e-20 rad under the unbalance turning with the shaft,
+    # which moves ux, uy by ~4e-22 m); the flat rollers' planar kernel is 1e-3 away
+    np.testing.assert_allclose(a.u.values[:, :2], b.u.values[:, :2], rtol=0, atol=1e-17)
+    assert np.abs(b.u.values[:, 3:]).max() < 1e-15
     assert not np.allclose(a.u.values[-1, 1], c.u.values[-1, 1], rtol=1e-3, atol=0)

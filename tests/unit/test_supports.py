@@ -135,6 +135,8 @@ def test_housing_two_mass_statics():
 
 
 def test_paper_case_as_one_support_matches_build_system(nu306):
+    from rebdyn.assembly import damping_stiffness
+    from rebdyn.bearings.averaging import cycle_tangent
     from rebdyn.system import build_system
 
     rotor = Rotor.solid_shaft(2.14, 0.03)
@@ -146,8 +148,14 @@ def test_paper_case_as_one_support_matches_build_system(nu306):
                            Loads(force=(0.0, 1500.0, 0.0)), dofs=dofs)
         eq = static_equilibrium(s)
         np.testing.assert_allclose(eq.rotor, ref.u_static, rtol=1e-12, atol=1e-20)
-        kbar = cycle_averaged_stiffness(s, eq)[0]
+        # the damping input of a time run (the mean alternating stiffness over 64 angles)
+        # is the single-bearing system's kbar; the modal linearisation (the converged cycle
+        # tangent) is that of rebdyn.bearings.averaging for the same bearing and load
+        kbar = damping_stiffness(s, eq)[0]
         np.testing.assert_allclose(np.diag(kbar), ref.kbar, rtol=1e-12, atol=1e-9)
+        kt = cycle_averaged_stiffness(s, eq)[0]
+        want = cycle_tangent(model, eq.reactions[0], math.pi / 2).stiffness
+        np.testing.assert_allclose(kt, want, rtol=1e-12, atol=1e-9)
 
 
 def test_zero_load_inside_the_clearance_is_the_centre(nu306):

@@ -19,6 +19,7 @@ from typing import Any, Literal
 from pydantic import Field, ValidationError, model_validator
 
 from ..errors import InputError
+from ..units import shown
 from .fields import Bool, Int, Name, Q, Real, Strict, si, table_error, unique
 
 __all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
@@ -83,9 +84,9 @@ class RotorTable(Strict):
         if (self.transverse_inertia is None) != (self.polar_inertia is None):
             raise table_error("give both transverse_inertia and polar_inertia, or neither")
         if self.transverse_inertia is not None and self.shaft_diameter is not None:
-            raise table_error("shaft_diameter has no effect with transverse_inertia and "
-                              "polar_inertia given: remove it (it only sizes the solid shaft "
-                              "assumed without inertias)")
+            raise table_error(f"shaft_diameter = {shown(self.shaft_diameter)} has no effect with "
+                              "transverse_inertia and polar_inertia given: remove it (it only "
+                              "sizes the solid shaft assumed without inertias)")
         return self
 
 
@@ -128,8 +129,9 @@ class SupportFields(Strict):
             if self.centrifugal:
                 extra.insert(0, "centrifugal")
             if extra:
-                raise table_error(f"{extra[0]} has no effect on a linear support (no rolling "
-                                  f"elements, no cage, no clearance): remove it")
+                raise table_error(f"{extra[0]} = {shown(getattr(self, extra[0]))} has no effect "
+                                  "on a linear support (no rolling elements, no cage, no "
+                                  "clearance): remove it")
         return self
 
 

@@ -7,18 +7,17 @@ import math
 
 import typer
 
-from ..bearings.averaging import DEFAULT_POINTS, LINEARISATION
-
 __all__ = ["register", "flexible_cmd", "summary"]
 
 
-def summary(system, speed: float, cycle_points: int = DEFAULT_POINTS) -> dict:
+def summary(system, speed: float, cycle_points: int | None = None) -> dict:
     """Static reactions, the retained modes and the reduced model's modes against the full
     model's (SI: frequencies in Hz), on the one linearisation of ``rebdyn modes``
     (:func:`rebdyn.flexible.modes.linearise`: cycle-averaged bearing tangents)."""
+    from ..bearings.averaging import DEFAULT_POINTS
     from .modes import linearise, modes_at
 
-    lin = linearise(system, cycle_points)
+    lin = linearise(system, DEFAULT_POINTS if cycle_points is None else cycle_points)
     red = modes_at(lin, speed)
     full = modes_at(lin, speed, model="full")
     top = system.red.cutoff / (2 * math.pi)
@@ -47,8 +46,9 @@ def flexible_cmd(
     out: str = typer.Option(None, "--out", help="Run [run] and write the Dataset (FILE.nc)."),  # noqa: B008
     sets: list[str] = typer.Option(None, "--set", help="Any case field: key.path=value."),  # noqa: B008
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),  # noqa: B008
-    cycle_points: int = typer.Option(DEFAULT_POINTS, "--cycle-points", help="Cage angles per "  # noqa: B008
-                                     "element-pass cycle of the bearings' averaged tangent."),
+    cycle_points: int = typer.Option(None, "--cycle-points", help="Cage angles per "  # noqa: B008
+                                     "element-pass cycle of the bearings' averaged tangent "
+                                     "(default 256)."),
 ) -> None:
     """Frequencies of the Craig-Bampton model against the full model; --out runs it.
 
@@ -85,7 +85,7 @@ def check_flexible(case: str, sets, resolve: bool = True) -> None:
 
 
 def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
-                 simulate_run: bool, cycle_points: int = DEFAULT_POINTS) -> None:
+                 simulate_run: bool, cycle_points: int | None = None) -> None:
     """``rebdyn flexible`` (and ``rebdyn run`` of a flexible case): the frequencies, and
     with ``simulate_run`` the time response written to ``out`` (kept elsewhere when the
     write fails, as every run's result)."""
@@ -122,6 +122,8 @@ def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
     typer.echo(f"{len(info['nodes'])} nodes, mass {info['mass']:.4g} kg; Craig-Bampton: "
                f"{info['boundary_dofs']} boundary DOFs + {info['retained_modes']} modes "
                f"below {info['cutoff'] / (2 * math.pi):.6g} Hz")
+    from ..bearings.averaging import LINEARISATION
+
     typer.echo(LINEARISATION.format(points=info["linearisation"]["cycle_points"]))
     for sup in info["supports"]:
         typer.echo(static_line(sup))
