@@ -89,8 +89,11 @@ def sweep_speeds(spec, key: str = "--speeds", bare: str = "rad/s") -> np.ndarray
         try:
             parse_speed_list(spec, key=key)
         except InputError as e:
+            if "not a number with a unit" not in str(e):
+                raise  # a quantity of the wrong kind: the unit rule's own line
             raise InputError(f"{key} {text!r} is invalid: give 'START:STOP:COUNT' in rpm or a "
-                             f"comma list of speeds ({str(e).split(': ', 1)[-1]})") from None
+                             "comma list of speeds (a bare number is rpm, e.g. '8000, 9000 "
+                             "rpm')") from None
     elif isinstance(spec, int | float) and not isinstance(spec, bool):
         spec = [float(spec)]
     elif isinstance(spec, np.ndarray):

@@ -85,3 +85,31 @@ def test_gravity_in_a_single_bearing_case_says_where_it_applies(capsys):
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1
     assert "[[supports]]" in err and "fy" in err and "check the spelling" not in err
+
+
+def test_single_bearing_shaft_diameter_beside_the_inertias(tmp_path, capsys):
+    """issue 28: a single-bearing case with shaft_diameter and both inertias ran with the
+    diameter silently unused; refused now. --set of the inertias on a case that sizes its
+    rotor by the diameter replaces the solid shaft, and the full case round-trips."""
+    from rebdyn.cases.builtins import builtin_text
+    from rebdyn.cases.loader import case_from_mapping, case_to_toml, read_case, resolve
+
+    main_text = builtin_text("wang-zhu-2019")
+    text = main_text.replace('shaft_diameter = "30 mm"', 'shaft_diameter = "30 mm"\n'
+                             'transverse_inertia = "2e-4 kg m^2"\npolar_inertia = "3e-4 kg m^2"')
+    assert text != main_text
+    p = tmp_path / "both.toml"
+    p.write_text(text, encoding="utf-8")
+    capsys.readouterr()
+    rc = main(["case", "check", str(p)])
+    err = capsys.readouterr().err
+    _refused(rc, err, "rotor.shaft_diameter = '30 mm'", "no effect", "transverse_inertia")
+    case, _ = read_case("wang-zhu-2019", ['rotor.transverse_inertia="2e-4 kg m^2"',
+                                          'rotor.polar_inertia="3e-4 kg m^2"'])
+    assert "shaft_diameter" not in case.rotor.model_fields_set
+    rotor = resolve(case).system.rotor
+    assert (rotor.transverse_inertia, rotor.polar_inertia) == (2e-4, 3e-4)
+    import tomllib
+
+    again = case_from_mapping(tomllib.loads(case_to_toml(case)), "recorded")
+    assert again.rotor.si("transverse_inertia") == 2e-4

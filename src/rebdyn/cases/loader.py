@@ -25,7 +25,7 @@ from .builtins import (
     kind_commands,
     known_cases,
 )
-from .overrides import apply_overrides
+from .overrides import apply_overrides, drop_unused_shaft
 from .schema import Case
 
 __all__ = [
@@ -168,7 +168,7 @@ def _not_single(where: str, kind: str) -> InputError:
 def case_to_toml(case: Case) -> str:
     """The full case (defaults included) as TOML; reads back to the same case."""
     data = case.model_dump(exclude_none=True)
-    return tomli_w.dumps(data)
+    return tomli_w.dumps(drop_unused_shaft(data))  # a default without effect there
 
 
 @dataclass(frozen=True)

@@ -99,4 +99,22 @@ def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
             node = _step(item, node, path[:i], p, last=False, nxt=path[i + 1])
         _step(item, node, path[:-1], path[-1], last=True)
         node[path[-1]] = parse_value(value.strip())
+    keys = {item.split("=", 1)[0].strip() for item in overrides or []}
+    if keys & {"rotor.transverse_inertia", "rotor.polar_inertia"} and \
+            "rotor.shaft_diameter" not in keys:
+        # the inertias set replace a solid shaft sized by its diameter, which would then
+        # have no effect (and be refused): docs/cases.md, [rotor]
+        drop_unused_shaft(out, force=True)
     return out
+
+
+def drop_unused_shaft(data: dict, force: bool = False) -> dict:
+    """Drop ``rotor.shaft_diameter`` from a case mapping whose rotor gives both inertias
+    (``force``: whenever it gives one), where the diameter has no effect: a case dumped
+    with its defaults (``model_dump``) or whose inertias an override sets. In place."""
+    rotor = data.get("rotor") if isinstance(data, dict) else None
+    if isinstance(rotor, dict):
+        given = [rotor.get(k) is not None for k in ("transverse_inertia", "polar_inertia")]
+        if any(given) if force else all(given):
+            rotor.pop("shaft_diameter", None)
+    return data

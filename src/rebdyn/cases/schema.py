@@ -156,6 +156,12 @@ class RotorSection(_Section):
                 "rotor: give both transverse_inertia and polar_inertia, or neither (then a solid "
                 "steel shaft of shaft_diameter and the given mass is assumed)"
             )
+        if self.transverse_inertia is not None and "shaft_diameter" in self.model_fields_set:
+            raise InputError(
+                f"rotor.shaft_diameter = {shown(self.shaft_diameter)} has no effect with "
+                "transverse_inertia and polar_inertia given (it only sizes the solid steel "
+                "shaft assumed without them): remove one or the other"
+            )
         return self
 
 

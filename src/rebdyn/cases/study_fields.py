@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..errors import InputError
-from .overrides import apply_overrides, toml_literal
+from .overrides import apply_overrides, drop_unused_shaft, toml_literal
 
 __all__ = ["check_study_fields", "point_case", "case_mapping", "values_per_key"]
 
@@ -23,7 +23,7 @@ _SPEED_KEYS = ("speed.shaft", "speed.end", "speed.ramp_time")
 
 def case_mapping(case) -> dict:
     """The case as a mapping, without its ``[study]`` table."""
-    data = case.model_dump(exclude_none=True)
+    data = drop_unused_shaft(case.model_dump(exclude_none=True))
     data.pop("study", None)
     return data
 

@@ -207,9 +207,10 @@ def _plan_of(case, base, overrides) -> StudyPlan:
     if isinstance(case, Case):
         if overrides:
             from ..cases.loader import apply_overrides, case_from_mapping
+            from ..cases.overrides import drop_unused_shaft
 
-            case = case_from_mapping(apply_overrides(case.model_dump(exclude_none=True),
-                                                     overrides))
+            data = drop_unused_shaft(case.model_dump(exclude_none=True))
+            case = case_from_mapping(apply_overrides(data, overrides))
         return plan_study(case, base)
     if isinstance(case, StudyPlan):
         return case
