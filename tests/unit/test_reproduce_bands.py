@@ -197,3 +197,17 @@ def test_crossings_of_a_spring_mass_against_closed_forms(kx, ratio, r):
     assert sy[0]["speed"] == pytest.approx(wy / math.sqrt(1 + r * r), rel=1e-7)
     lost = [c for c in soft if c["line"] == "lost"]
     assert lost and lost[0]["speed"] == pytest.approx(wx, rel=1e-6)  # k_x = m ws^2
+
+
+def test_a_sample_of_other_code_is_not_reused(monkeypatch):
+    """The band store names a sample by its inputs, the settings and rebdyn's sources: a
+    store filled before a change of the physics is measured again, not read as current."""
+    import rebdyn
+    from rebdyn.reproduce.bands import _sample_key
+    from rebdyn.reproduce.settings import QUICK
+
+    values = {"inputs": {"shaft_diameter": 0.03}, "steps": [256]}
+    a = _sample_key(values, QUICK)
+    assert _sample_key(values, QUICK) == a  # the same code resumes
+    monkeypatch.setattr(rebdyn, "_source_hash", lambda: "0" * 16)
+    assert _sample_key(values, QUICK) != a

@@ -90,8 +90,12 @@ def flatten(measured: dict, prefix: str = "") -> dict[str, float]:
 
 
 def _sample_key(values: dict, settings: Settings) -> str:
-    text = json.dumps(jsonable({"values": values, "settings": settings.__dict__}),
-                      sort_keys=True)
+    """The store's name of a sample: its inputs, the settings and rebdyn's own sources
+    (a sample measured by other code is computed again, not reused as if current)."""
+    from .. import _source_hash
+
+    text = json.dumps(jsonable({"values": values, "settings": settings.__dict__,
+                                "code": _source_hash()}), sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
