@@ -38,14 +38,16 @@ demo: $(PRIMED)
 	$(BIN)/rebdyn demo --out demo-output
 
 # the tests on every core (pytest-xdist; tests/integration/cli_helpers.py's
-# default_sigint for the children its workers would otherwise start deaf to Ctrl-C)
+# default_sigint for the children its workers would otherwise start deaf to Ctrl-C),
+# without those marked slow (pyproject.toml), which test-thorough runs
 test: $(PRIMED)
-	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=30
+	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=30 -m "not slow"
 
-# the same suite under the randomized hypothesis profile with ten times the examples
-# (tests/hypothesis_profiles.py): run before a change lands; `make test` is derandomized
+# every test, the slow ones too, under the randomized hypothesis profile with ten times the
+# examples (tests/hypothesis_profiles.py): run before a change lands; `make test` is
+# derandomized
 test-thorough: $(PRIMED)
-	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -n auto --dist worksteal
+	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -n auto --dist worksteal --durations=30
 
 $(BENCHED): $(STAMP)
 	if $(BIN)/python -m pip install --quiet -e ".[bench]"; then touch $(BENCHED); else \

@@ -68,6 +68,7 @@ class _ZeroForce:
 register(ForceSpec("zero", FM_ZERO, _zero_kernel, _ZeroForce))
 
 
+@pytest.mark.slow  # a model from outside the package: compiled without a cache every run (~35 s)
 def test_a_registered_force_model_runs_rk4_against_the_closed_form():
     """With Fb = 0 and no unbalance, each coordinate obeys m u'' + c u' = W:
     u(t) = u0 + W t / c - (W m / c^2)(1 - exp(-c t / m)) from rest; RK4 at

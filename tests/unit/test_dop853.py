@@ -122,6 +122,7 @@ def test_dense_output_weights_are_of_order_7():
 # --- the compiled loop on a smooth problem ----------------------------------------------------
 
 
+@pytest.mark.slow  # ~85 s of runs
 def test_error_falls_as_the_8th_power_of_the_step_count(oscillator):
     T = 20 * REV
     save = SaveAt(transient=T)

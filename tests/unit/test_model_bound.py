@@ -71,6 +71,7 @@ def supported(nu306):
     return sr.model_id(par), par
 
 
+@pytest.mark.slow  # compiles the inlined twin of every hook (~100 s)
 @settings(max_examples=examples(25), deadline=None)
 @given(st.floats(0.0, 0.05), st.lists(st.floats(-4e-5, 4e-5), min_size=2, max_size=2),
        st.lists(st.floats(-0.05, 0.05), min_size=2, max_size=2))

@@ -60,6 +60,7 @@ def test_rk4_entry_equals_serial_compilation(force, ndof):
     assert np.ptp(outs[0][1][:, 1]) > 1e-7  # the rotor moved
 
 
+@pytest.mark.slow  # compiles serial twins of the adaptive entries (~20 s each)
 @pytest.mark.parametrize("entry, serial", [
     (dopri5_entry, _dopri5_serial),
     (dop853_entry, _dop853_serial),
