@@ -396,6 +396,12 @@ def write_report(measured: dict, settings: Settings, timing: dict, bands=None) -
         f"α = {_sci(p.alpha)}, β = {_sci(p.beta)}, a roller on the +y load line at "
         "t = 0, the paper's dynamic-eccentricity unbalance (Eqs. 2–4), no centrifugal "
         "roller loads (the paper has none).", "",
+        "The unbalance turns with the shaft: the mass centre at ε [−sin θs, cos θs], "
+        "from +x towards +y, as the cage and the gyroscopic terms of Eq. 1 turn. Eqs. 2–4 "
+        "as printed put it at ε [sin θs, cos θs], turning the other way; that reading is "
+        "kept as `--unbalance paper-as-printed` and is not the one run here "
+        "(docs/dynamics.md, \"The sense of rotation\"): the numbers below are the "
+        "reading turning with the shaft.", "",
         "Models compared in every figure: " + ", ".join(f"`{x}`" for x in M) + ". Where "
         "a figure panel shows one model, it is `wang-zhu (step)`; the tables give all.", "",
         "Timing on this machine: " + ", ".join(f"{k} {v:.0f} s" for k, v in timing.items())
