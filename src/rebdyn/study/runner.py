@@ -218,11 +218,28 @@ def _plan_of(case, base, overrides) -> StudyPlan:
     return plan_study(c, b if base is None else base)
 
 
-def _close(own: list) -> None:
+def _close(own: list, keep_quiet: bool = False) -> None:
     """Close the client and the local cluster this run started. The workers
     go first, while the scheduler still answers: closed together, a worker's
     heartbeat in flight could meet a closed scheduler and print a traceback
-    (seen in 1 of 24 runs of ``rebdyn study``)."""
+    (seen in 1 of 24 runs of ``rebdyn study``). While closing, the shutdown's own log
+    lines of tornado and distributed are held back (a callback of the closed loop still
+    logged a traceback after Ctrl-C, once in three fresh-clone runs of the suite): the
+    run has said what it kept; the levels are restored after, except with ``keep_quiet``
+    (an interrupted run about to exit, whose loop threads may still log)."""
+    names = ("tornado.application", "tornado.general", "distributed")
+    levels = {n: logging.getLogger(n).level for n in names}
+    for n in names:
+        logging.getLogger(n).setLevel(logging.CRITICAL + 1)
+    try:
+        _close_quietly(own)
+    finally:
+        for n, lv in levels.items():
+            if not keep_quiet:
+                logging.getLogger(n).setLevel(lv)
+
+
+def _close_quietly(own: list) -> None:
     try:
         if len(own) == 2:
             cluster = own[1]
@@ -415,7 +432,7 @@ def run_study(
                         running = 0
                 report(running)
     except KeyboardInterrupt:
-        _close(own)
+        _close(own, keep_quiet=True)
         own.clear()
         raise StudyInterrupted(path, skipped + counts["done"], len(plan.units),
                                counts["done"]) from None
