@@ -305,17 +305,8 @@ def cycle_averaged_stiffness(system: SupportedRotor, eq: Equilibrium | None = No
     in the system; ``points`` per cycle).
     A linear support's is its constant ``K``.
     """
-    eq = static_equilibrium(system) if eq is None else eq
-    out = []
-    for s, W in zip(system.supports, eq.reactions, strict=True):
-        if not s.rolling:
-            out.append(s.bearing.jacobian(np.zeros(5)))
-            continue
-        W = np.where(np.array(s.bearing.supported), W, 0.0)
-        # a defective bearing damps as its healthy self (docs/defects.md)
-        model = getattr(s.bearing, "healthy", None) or s.bearing
-        out.append(cycle_tangent(model, W, float(s.cage_angle), points).stiffness)
-    return out
+    return _per_support(system, eq, lambda model, W, phi: cycle_tangent(
+        model, W, phi, points).stiffness)
 
 
 
@@ -326,6 +317,13 @@ def damping_stiffness(system: SupportedRotor, eq: Equilibrium | None = None,
     (:func:`rebdyn.bearings.stiffness.cycle_average`), as the single-bearing system's; a
     damping model input (docs/supports.md), not the modal linearisation
     (:func:`cycle_averaged_stiffness`, converged, about 0.3 s a support to compute)."""
+    return _per_support(system, eq, lambda model, W, phi: cycle_average(
+        model, W, phi, points).mean_alternating)
+
+
+def _per_support(system: SupportedRotor, eq: Equilibrium | None, rolling) -> list[np.ndarray]:
+    """``rolling(model, W, phi)`` for each rolling support at its equilibrium load (the
+    supported components), a linear support's constant K."""
     eq = static_equilibrium(system) if eq is None else eq
     out = []
     for s, W in zip(system.supports, eq.reactions, strict=True):
@@ -335,5 +333,5 @@ def damping_stiffness(system: SupportedRotor, eq: Equilibrium | None = None,
         W = np.where(np.array(s.bearing.supported), W, 0.0)
         # a defective bearing damps as its healthy self (docs/defects.md)
         model = getattr(s.bearing, "healthy", None) or s.bearing
-        out.append(cycle_average(model, W, float(s.cage_angle), points).mean_alternating)
+        out.append(rolling(model, W, float(s.cage_angle)))
     return out
