@@ -205,7 +205,7 @@ def single_kernels(fm: int, supports: int, n: int):
     Packed.args`` and ``work =`` :func:`scratch`, with ``fm`` and ``n`` compile-time
     constants (closures), so only that model's kernel, with loops of known length, is
     compiled into a loop (a loop holding every kernel runs ~2x slower)."""
-    from .integrate.model import Kernels
+    from .integrate.model import Kernels, no_step_hook
 
     if supports != 1:
         raise KeyError(f"the single-bearing system has one support, not {supports}")
@@ -228,6 +228,7 @@ def single_kernels(fm: int, supports: int, n: int):
             u5, fb, fe, du, K2, q = work
             begin_step(fm, t, x, sf, si, ipar, fpar, hist, u5, K2, q)
     else:  # nothing to do: no tuple unpacked per step (each costs reference counts)
+        @no_step_hook
         @njit(inline="always")
         def k_begin(t, x, par, work):
             pass
@@ -237,6 +238,7 @@ def single_kernels(fm: int, supports: int, n: int):
         def k_end(x, par, work):
             end_step(fm, x, par[1], par[5])
     else:
+        @no_step_hook
         @njit(inline="always")
         def k_end(x, par, work):
             pass

@@ -389,7 +389,7 @@ def supported_kernels(force: int, supports: int, ndof: int):
     stage but the bearing kernels (outside the kernels a one-support step cost 1.04 us
     with the non-inlined ``rhs``, 0.14 us now: ``docs/core.md``, "The supported rotor")."""
     from .forces.restoring import FM_RESTORING
-    from .integrate.model import Kernels
+    from .integrate.model import Kernels, no_step_hook
 
     if force != FM_RESTORING:
         raise KeyError(f"the supported rotor runs the restoring force model (id "
@@ -405,10 +405,12 @@ def supported_kernels(force: int, supports: int, ndof: int):
     def k_rhs(t, x, dx, par, work):
         rhs_body(S, n, t, x, dx, par, work)
 
+    @no_step_hook
     @njit(inline="always")
     def k_begin(t, x, par, work):
         pass
 
+    @no_step_hook
     @njit(inline="always")
     def k_end(x, par, work):
         pass

@@ -74,11 +74,11 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
     n = int(par[1][sr.SI_N])
     S = len(system.supports)
     x0 = sr.initial_state(system) if x0 is None else np.asarray(x0, dtype=float)
-    from .integrate._common import specialised
+    from .integrate._loops import prepare_loop
     from .measurement import integration_step, measured_acceleration
 
     if method == "rk4":
-        from .integrate.rk4 import rk4_entry
+        from .integrate.rk4 import rk4_entry, rk4_linked
 
         dt = 2 * math.pi / wmax / steps_per_revolution
         if sampling_rate is not None:
@@ -90,17 +90,19 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
         out_x = np.zeros((rows, 2 * n))
         out_F = np.zeros((rows, S, 5))
         out_Fe = np.zeros((rows, 5))
-        args = (sr.model_id(par), x0, dt, nsteps, first, decimate, par,
-                (out_t, out_x, out_F, out_Fe, np.zeros(2 * n)))
-        fn, compile_seconds = specialised(rk4_entry, args)
+        fn, args, compile_seconds, owner = prepare_loop(
+            (rk4_entry, rk4_linked), sr.model_id(par), par,
+            lambda model, p: (model, x0, dt, nsteps, first, decimate, p,
+                              (out_t, out_x, out_F, out_Fe, np.zeros(2 * n))), record_ndim=3)
         t0 = time.perf_counter()
         status, done, got = fn(*args)
         t_fail, rejected = done * dt, 0
     else:
-        from .integrate.adaptive import dopri5_entry
-        from .integrate.dop853 import dop853_entry
+        from .integrate.adaptive import dopri5_entry, dopri5_linked
+        from .integrate.dop853 import dop853_entry, dop853_linked
 
-        entry = dopri5_entry if method == "adaptive" else dop853_entry
+        entries = ((dopri5_entry, dopri5_linked) if method == "adaptive" else
+                   (dop853_entry, dop853_linked))
         spacing = decimate * 2 * math.pi / (wmax * 256)
         if sampling_rate is not None:
             spacing, k_meas = integration_step(spacing, 1, sampling_rate)
@@ -109,14 +111,16 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
         out_x = np.zeros((count, 2 * n))
         out_F = np.zeros((count, S, 5))
         out_Fe = np.zeros((count, 5))
-        args = (sr.model_id(par), x0, float(duration), out_t, float(rtol),
-                tolerances(system, par, rtol, atol, wmax), 50_000_000, par,
-                (out_x, out_F, out_Fe, np.zeros(2 * n)))
-        fn, compile_seconds = specialised(entry, args)
+        atols = tolerances(system, par, rtol, atol, wmax)
+        fn, args, compile_seconds, owner = prepare_loop(
+            entries, sr.model_id(par), par,
+            lambda model, p: (model, x0, float(duration), out_t, float(rtol), atols, 50_000_000,
+                              p, (out_x, out_F, out_Fe, np.zeros(2 * n))), record_ndim=3)
         t0 = time.perf_counter()
         status, t_fail, done, rejected, got = fn(*args)
         dt = float("nan")
     elapsed = time.perf_counter() - t0
+    del owner
     if status != 0:
         raise ComputationError(f"the supported rotor's run failed at t = {t_fail:.6g} s: "
                                f"{STATUS_TEXT.get(int(status), f'status {status}')} (a support "

@@ -25,7 +25,7 @@ import os
 import time
 from dataclasses import dataclass
 
-__all__ = ["Task", "SupportsTask", "tasks", "supports_tasks", "run_task", "prime"]
+__all__ = ["Task", "SupportsTask", "tasks", "supports_tasks", "run_task", "prime", "DONE_FILE"]
 
 #: Force models (``model.force``, ``model.reading``) primed for every case.
 MODELS = (
@@ -85,6 +85,8 @@ def tasks(full: bool = False) -> list[Task]:
     from .integrate import refuse_unsupported
 
     out = []
+    if not full:  # the batched RK4 loop of studies: one loop for every model (docs/core.md)
+        out.append(Task("wang-zhu-2019", "restoring", None, "rk4", batch=True))
     for case in builtin_names():
         models = MODELS if full else list(dict.fromkeys([_own_model(case), MODELS[0]]))
         for force, reading in models:
@@ -178,37 +180,95 @@ def run_task(task: Task) -> float:
     return time.perf_counter() - t0
 
 
+def _prime_flexible() -> float:
+    from .flexible.warm import prime_flexible
+
+    return prime_flexible()
+
+
 def _worker_init(cache_dir: str) -> None:
     os.environ["NUMBA_CACHE_DIR"] = cache_dir
 
 
-def prime(jobs: int | None = None, full: bool = False, report=print) -> float:
+#: the runs a warm-up finished, in the cache folder it primed (keyed by rebdyn's sources)
+DONE_FILE = "warmup-done.json"
+FLEXIBLE = "flexible rotor: rk4, central, newmark"
+
+
+def _done(cache_dir: str) -> set[str]:
+    import json
+
+    try:
+        with open(os.path.join(cache_dir, DONE_FILE)) as fh:
+            return set(json.load(fh))
+    except (OSError, ValueError, TypeError):
+        return set()
+
+
+def _mark_done(cache_dir: str, labels) -> None:
+    """Add ``labels`` to the finished runs (written atomically: an interrupted warm-up
+    keeps what it finished, and the next one starts from there)."""
+    import json
+
+    from .atomic import atomic_write_text
+
+    os.makedirs(cache_dir, exist_ok=True)
+    atomic_write_text(os.path.join(cache_dir, DONE_FILE),
+                      json.dumps(sorted(_done(cache_dir) | set(labels)), indent=0))
+
+
+def prime(jobs: int | None = None, full: bool = False, report=print, force: bool = False
+          ) -> float:
     """Compile (or load) everything the warm-up tasks use; returns the seconds.
 
     The SciPy task of each case runs here first: it compiles the bearing
     kernels and the static solution, which all later tasks load from the
-    cache. The others, one time-loop entry (for one model id) each,
-    run on ``jobs`` processes (default: the CPU count, at most 4); a helper
-    two entries share (the initial step of DOPRI5, of DOP853) may be compiled
-    by two processes at once, which costs time, not correctness."""
+    cache; the flexible rotor's loops compile beside it. The others run on
+    ``jobs`` processes (default: the CPU count, at most 4); a function two
+    tasks share may be compiled by two processes at once, which costs time,
+    not correctness. A run finished before in the same cache folder (the
+    folder is keyed by rebdyn's sources: an edit starts a new one) is not run
+    again unless ``force``: a repeated warm-up of a primed cache costs its
+    start-up only."""
     from . import numba_cache_dir
 
     t0 = time.perf_counter()
-    todo = tasks(full)
+    done = set() if force else _done(numba_cache_dir)
+    every = tasks(full)
+    todo = [t for t in every if t.label() not in done]
+    want_flexible = FLEXIBLE not in done
+    if not todo and not want_flexible:
+        report(f"warm-up done: all {len(every) + 1} runs primed already "
+               f"({time.perf_counter() - t0:.1f} s; --force runs them again), "
+               f"cache {numba_cache_dir}")
+        return time.perf_counter() - t0
+
+    def finished(t, seconds: float) -> None:
+        _mark_done(numba_cache_dir, [t.label()])
+        report(f"warm-up {t.label()}: {seconds:.1f} s")
+
     first = {}
     for t in todo:
         if t.integrator == "scipy" and t.force == "restoring" and not t.batch:
             first.setdefault(t.case, t)
+    jobs = min(os.cpu_count() or 1, 4) if jobs is None else max(int(jobs), 1)
+    flexible = None
+    if jobs > 1 and want_flexible:  # the flexible rotor's loops beside the first runs
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        side = ProcessPoolExecutor(1, mp_context=mp.get_context("spawn"),
+                                   initializer=_worker_init, initargs=(numba_cache_dir,))
+        flexible = side.submit(_prime_flexible)
     for t in first.values():
-        report(f"warm-up {t.label()}: {run_task(t):.1f} s")
+        finished(t, run_task(t))
     # the longest compilations first, so that the processes end together
     cost = {"dop853": 0, "adaptive": 1, "rk4": 2, "scipy": 3}
     rest = sorted((t for t in todo if t not in first.values()),
                   key=lambda t: (t.dofs == "auto", cost[t.integrator]))
-    jobs = min(os.cpu_count() or 1, 4) if jobs is None else max(int(jobs), 1)
     if jobs == 1 or len(rest) <= 1:
         for t in rest:
-            report(f"warm-up {t.label()}: {run_task(t):.1f} s")
+            finished(t, run_task(t))
     else:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
@@ -226,13 +286,20 @@ def prime(jobs: int | None = None, full: bool = False, report=print) -> float:
                                  initargs=(numba_cache_dir,)) as pool:
             for wave in waves:
                 for t, s in zip(wave, pool.map(run_task, wave), strict=True):
-                    report(f"warm-up {t.label()}: {s:.1f} s")
+                    finished(t, s)
     # the flexible rotor's loops (docs/flexible.md): a synthetic system, ROSS not needed
-    from .flexible.warm import prime_flexible
-
-    report(f"warm-up flexible rotor: rk4, central, newmark: {prime_flexible():.1f} s")
+    if want_flexible:
+        if flexible is None:
+            seconds = _prime_flexible()
+        else:
+            seconds = flexible.result()
+            side.shutdown()
+        _mark_done(numba_cache_dir, [FLEXIBLE])
+        report(f"warm-up {FLEXIBLE}: {seconds:.1f} s")
     total = time.perf_counter() - t0
-    report(f"warm-up done: {len(todo) + 1} runs in {total:.1f} s, cache {numba_cache_dir}")
+    report(f"warm-up done: {len(todo) + want_flexible} runs in {total:.1f} s "
+           f"({len(every) + 1 - len(todo) - want_flexible} primed before), "
+           f"cache {numba_cache_dir}")
     return total
 
 

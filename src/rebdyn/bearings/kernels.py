@@ -406,6 +406,19 @@ def roller_defect_planar(ipar, fpar, ux, uy, phi, W, q):
     return _planar_loop(ipar, fpar, ux, uy, phi, W, q, True)
 
 
+@njit(cache=True, inline="always")
+def plain(b):
+    """``b`` as a plain ``bool``, not a literal. Numba compiles a function once per
+    argument types, and a literal ``True`` or ``False`` passed from compiled code is a
+    type of its own: ``bearing_eval(..., True)`` compiled the whole tree of bearing
+    kernels once more beside the ``bool`` of the Python-level calls. ``plain(True)``
+    shares that version. The hot right-hand sides (the restoring force, the supported
+    rotor) keep their literal ``False``: its folded version runs 5-12 % faster on the
+    five-coordinate and ball paths (docs/core.md, "Fewer versions of the bearing
+    kernels")."""
+    return bool(np.bool_(b))
+
+
 @njit(cache=True)
 def bearing_eval(kind, ipar, fpar, u, phi, W, K, q, want_jac):
     """Dispatch to the kernel of a bearing model (see the module docstring)."""
@@ -445,7 +458,7 @@ def first_contact(kind, ipar, fpar, e, phi, n_elements):
     def touching(t):
         for i in range(5):
             u[i] = t * e[i]
-        return bearing_eval(kind, ipar, fpar, u, phi, W, K, q, False) > 0
+        return bearing_eval(kind, ipar, fpar, u, phi, W, K, q, plain(False)) > 0
 
     hi = 1e-9
     while not touching(hi):

@@ -11,11 +11,14 @@ def warmup_cmd(
         False, "--all", help="Also the five-coordinate and the batched (study) entries."
     ),
     quiet: bool = typer.Option(False, "--quiet", help="Print only the total."),
+    force: bool = typer.Option(False, "--force", help="Run again what a warm-up finished "
+                               "before in this cache."),
 ) -> None:
     """Compile every kernel and time loop the built-in cases use, into the cache.
 
     After it, the first `rebdyn run` of a built-in case with any integrator
-    loads machine code instead of compiling it (docs/dynamics.md).
+    loads machine code instead of compiling it (docs/dynamics.md). A run it
+    finished before in the same cache is not run again (--force does).
 
     Example: rebdyn warmup --jobs 2
     """
@@ -25,7 +28,7 @@ def warmup_cmd(
         if not quiet or line.startswith("warm-up done"):
             print(line, flush=True)
 
-    prime(jobs=jobs, full=full, report=report)
+    prime(jobs=jobs, full=full, report=report, force=force)
 
 
 def register(app: typer.Typer) -> None:

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from ..bearings.kernels import bearing_eval
+from ..bearings.kernels import bearing_eval, plain
 from ..errors import InputError
 from ._tables import periodic_weights
 
@@ -62,7 +62,7 @@ AFFINE_COLUMNS = 35  # F_ref (5), u_ref (5), K (25, row major)
 def wz_begin_step(kind, ipar, fpar, u5, phi, hist, K2, q):
     """Hold Wb(u(s), phi(s)) and k~(u(s), phi(s)) in ``hist`` for one step (Eq. 17)."""
     W = hist[0:5]
-    bearing_eval(kind, ipar, fpar, u5, phi, W, K2, q, True)
+    bearing_eval(kind, ipar, fpar, u5, phi, W, K2, q, plain(True))
     for i in range(5):
         for j in range(5):
             hist[5 + 5 * i + j] = K2[i, j]

@@ -115,15 +115,16 @@ def compile_for(entry, args) -> float:
     return time.perf_counter() - t0
 
 
-def specialised(entry, args):
+def specialised(entry, args, literal: int = 0):
     """``(fn, seconds)``: the machine code of ``entry`` for the types of ``args`` (its
-    model id, the first argument, as a literal; compiled or loaded from the disk
+    model id, the argument at ``literal`` (the first; a linked loop's state size, the
+    second), as a literal; compiled or loaded from the disk
     cache) and the seconds that took. Call ``fn(*args)``: calling the dispatcher
     itself with a plain ``int`` would retype the entry on every call (~0.4 s)."""
     t0 = time.perf_counter()
     if args and type(args[0]) is int and _foreign_model(args[0]):
         entry = _uncached(entry)
-    fn = entry.compile(signature_of(entry, args))
+    fn = entry.compile(signature_of(entry, args, literal))
     return fn, time.perf_counter() - t0
 
 
@@ -153,13 +154,13 @@ def _uncached(entry):
     return twin
 
 
-def signature_of(entry, args) -> tuple:
+def signature_of(entry, args, literal: int = 0) -> tuple:
     """The argument types of a call of ``entry``; a first argument of type ``int`` is
     the model id, typed as a literal (the entries ``numba.literally`` it, so the call
     dispatches to the machine code of that id, :mod:`rebdyn.integrate.model`)."""
     from numba import types
 
-    return tuple(types.literal(a) if i == 0 and type(a) is int else entry.typeof_pyval(a)
+    return tuple(types.literal(a) if i == literal and type(a) is int else entry.typeof_pyval(a)
                  for i, a in enumerate(args))
 
 

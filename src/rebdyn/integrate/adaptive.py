@@ -21,16 +21,9 @@ from numba import literally, njit
 
 from ..system import Packed, System
 from . import Adaptive, SaveAt
-from ._common import (
-    Raw,
-    atol_vector,
-    failure,
-    refuse_step_reading,
-    save_times,
-    specialised,
-    watched,
-)
+from ._common import Raw, atol_vector, failure, refuse_step_reading, save_times, watched
 from ._dense import ENTRY_OPTIONS, initial_step, save_point
+from ._loops import prepare_loop
 from ._sums import dopri5_dense, dopri5_err, dopri5_stage
 from .model import (
     borrowed,
@@ -43,7 +36,7 @@ from .model import (
     model_state_size,
 )
 
-__all__ = ["dopri5_loop", "dopri5_entry", "run_adaptive"]
+__all__ = ["dopri5_loop", "dopri5_entry", "dopri5_linked", "run_adaptive"]
 
 # Dormand-Prince 5(4) tableau; row 6 of A holds the 5th-order weights (FSAL)
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -185,6 +178,13 @@ def dopri5_entry(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
     return dopri5_loop(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out)
 
 
+@njit(**ENTRY_OPTIONS)
+def dopri5_linked(hooks, size, x0, t_end, t_save, rtol, atol, max_steps, par, out):
+    """The compiled DOPRI5 loop over linked hooks: one version for every model."""
+    literally(size)
+    return dopri5_loop((hooks, size), x0, t_end, t_save, rtol, atol, max_steps, par, out)
+
+
 def run_adaptive(
     system: System, packed: Packed, x0: np.ndarray, t_end: float, solver: Adaptive, save: SaveAt,
     progress=None,
@@ -202,12 +202,14 @@ def run_adaptive(
     out_F = np.zeros((ts.size, n))
     out_Fe = np.zeros((ts.size, n))
     xfail = np.zeros(2 * n)
-    args = (packed.mid, x0, float(t_end), ts, float(solver.rtol), atol, int(solver.max_steps),
-            packed.args, (out_x, out_F, out_Fe, xfail))
-    loop, compile_seconds = specialised(dopri5_entry, args)
+    loop, args, compile_seconds, owner = prepare_loop(
+        (dopri5_entry, dopri5_linked), packed.mid, packed.args,
+        lambda model, par: (model, x0, float(t_end), ts, float(solver.rtol), atol,
+                            int(solver.max_steps), par, (out_x, out_F, out_Fe, xfail)))
     t0 = time.perf_counter()
     status, t, nacc, nrej, saved = watched(loop, args, packed.progress_cell, float(t_end), progress)
     elapsed = time.perf_counter() - t0
+    del owner
     if status != 0:
         raise failure(system, status, t, xfail, n, bound=packed.bound)
     return Raw(

@@ -27,9 +27,10 @@ from numba import literally, njit, prange
 from ..errors import InputError, RebdynError
 from . import RK4, SaveAt, solver_from
 from ._common import Raw, failure, specialised
+from ._loops import loops_mode
 from .rk4 import rk4_loop, rk4_prepare
 
-__all__ = ["simulate_batch", "batch_entry"]
+__all__ = ["simulate_batch", "batch_entry", "batch_linked"]
 
 
 @njit(cache=True, parallel=True, nogil=True)
@@ -41,6 +42,18 @@ def batch_entry(mid, x0, dt, nsteps, s_tr, every, sf, si, ipar, fpar, tab, hist,
     for p in prange(x0.shape[0]):
         r = rk4_loop(mid, x0[p], dt[p], nsteps[p], s_tr[p], every[p],
                      (sf[p], si[p], ipar[p], fpar[p], tab[p], hist[p]),
+                     (out_t[p], out_x[p], out_F[p], out_Fe[p], xfail[p]))
+        status[p], step[p], saved[p] = r
+
+
+@njit(cache=True, parallel=True, nogil=True)
+def batch_linked(hooks, size, x0, dt, nsteps, s_tr, every, ctx, out_t, out_x, out_F, out_Fe,
+                 xfail, status, step, saved):
+    """``rk4_loop`` over linked hooks (:mod:`rebdyn.integrate.link`) for the points ``p``,
+    each with its context ``ctx[p]``, in parallel: one version for every model."""
+    literally(size)
+    for p in prange(x0.shape[0]):
+        r = rk4_loop((hooks, size), x0[p], dt[p], nsteps[p], s_tr[p], every[p], (ctx[p],),
                      (out_t[p], out_x[p], out_F[p], out_Fe[p], xfail[p]))
         status[p], step[p], saved[p] = r
 
@@ -141,7 +154,6 @@ def _run_group(key, pts: list, every: int) -> float:
     nsteps = np.array([pt.nsteps for pt in pts], dtype=np.int64)
     s_tr = np.array([pt.s_tr for pt in pts], dtype=np.int64)
     ev = np.full(P, every, dtype=np.int64)
-    stacked = [np.stack([pt.packed.args[j] for pt in pts]) for j in range(6)]
     out_t = np.zeros((P, m))
     out_x = np.zeros((P, m, 2 * n))
     out_F = np.zeros((P, m, n))
@@ -150,15 +162,33 @@ def _run_group(key, pts: list, every: int) -> float:
     status = np.zeros(P, dtype=np.int64)
     step = np.zeros(P, dtype=np.int64)
     saved = np.zeros(P, dtype=np.int64)
-    args = (pts[0].packed.mid, x0, dt, nsteps, s_tr, ev, *stacked, out_t, out_x, out_F, out_Fe,
-            xfail, status, step, saved)
-    entry, compile_seconds = specialised(batch_entry, args)
+    outs = (out_t, out_x, out_F, out_Fe, xfail, status, step, saved)
+    common = (x0, dt, nsteps, s_tr, ev)
+    stacked = None
+    if loops_mode() == "inlined":
+        stacked = [np.stack([pt.packed.args[j] for pt in pts]) for j in range(6)]
+        args = (pts[0].packed.mid, *common, *stacked, *outs)
+        entry, compile_seconds = specialised(batch_entry, args)
+        owners = None
+    else:
+        from .link import link
+
+        owners = [link(pt.packed.mid, pt.packed.args) for pt in pts]
+        hooks, size = owners[0].hooks, owners[0].size
+        if any((o.hooks, o.size) != (hooks, size) for o in owners):
+            raise RebdynError("the points of a batched group link to different hooks")
+        ctx = np.stack([o.par[0] for o in owners])
+        args = (hooks, size, *common, ctx, *outs)
+        entry, compile_seconds = specialised(batch_linked, args, literal=1)
+        compile_seconds += sum(o.seconds for o in owners)
     t0 = time.perf_counter()
     _launch(entry, args)
     elapsed = time.perf_counter() - t0
+    del owners
     work = float(nsteps.sum()) or 1.0
     for i, pt in enumerate(pts):
-        pt.packed.hist[:] = stacked[5][i]
+        if stacked is not None:
+            pt.packed.hist[:] = stacked[5][i]
         if status[i] != 0:
             pt.error = failure(
                 pt.system, int(status[i]), int(step[i]) * pt.dt, xfail[i].copy(), n, dt=pt.dt,

@@ -46,16 +46,9 @@ from numba import literally, njit
 from ..system import Packed, System
 from . import Adaptive, SaveAt
 from . import dop853_tableau as _dc
-from ._common import (
-    Raw,
-    atol_vector,
-    failure,
-    refuse_step_reading,
-    save_times,
-    specialised,
-    watched,
-)
+from ._common import Raw, atol_vector, failure, refuse_step_reading, save_times, watched
 from ._dense import ENTRY_OPTIONS, initial_step, save_point
+from ._loops import prepare_loop
 from ._sums import dop853_b, dop853_dense, dop853_e3, dop853_e5, dop853_stage
 from .model import (
     borrowed,
@@ -68,7 +61,7 @@ from .model import (
     model_state_size,
 )
 
-__all__ = ["dop853_loop", "dop853_entry", "run_dop853"]
+__all__ = ["dop853_loop", "dop853_entry", "dop853_linked", "run_dop853"]
 
 # Hairer's DOP853 tableau (rebdyn.integrate.dop853_tableau). Row 12 of A
 # holds the 8th-order weights b (C[12] = 1), rows 13..15 the dense-output
@@ -241,6 +234,13 @@ def dop853_entry(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out):
     return dop853_loop(mid, x0, t_end, t_save, rtol, atol, max_steps, par, out)
 
 
+@njit(**ENTRY_OPTIONS)
+def dop853_linked(hooks, size, x0, t_end, t_save, rtol, atol, max_steps, par, out):
+    """The compiled DOP853 loop over linked hooks: one version for every model."""
+    literally(size)
+    return dop853_loop((hooks, size), x0, t_end, t_save, rtol, atol, max_steps, par, out)
+
+
 def run_dop853(
     system: System, packed: Packed, x0: np.ndarray, t_end: float, solver: Adaptive, save: SaveAt,
     progress=None,
@@ -256,12 +256,14 @@ def run_dop853(
     out_F = np.zeros((ts.size, n))
     out_Fe = np.zeros((ts.size, n))
     xfail = np.zeros(2 * n)
-    args = (packed.mid, x0, float(t_end), ts, float(solver.rtol), atol, int(solver.max_steps),
-            packed.args, (out_x, out_F, out_Fe, xfail))
-    loop, compile_seconds = specialised(dop853_entry, args)
+    loop, args, compile_seconds, owner = prepare_loop(
+        (dop853_entry, dop853_linked), packed.mid, packed.args,
+        lambda model, par: (model, x0, float(t_end), ts, float(solver.rtol), atol,
+                            int(solver.max_steps), par, (out_x, out_F, out_Fe, xfail)))
     t0 = time.perf_counter()
     status, t, nacc, nrej, saved = watched(loop, args, packed.progress_cell, float(t_end), progress)
     elapsed = time.perf_counter() - t0
+    del owner
     if status != 0:
         raise failure(system, status, t, xfail, n, bound=packed.bound)
     return Raw(

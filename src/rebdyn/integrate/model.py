@@ -51,9 +51,22 @@ from numba.core import cgutils
 from numba.core.errors import NumbaIRAssumptionWarning
 from numba.extending import intrinsic, overload
 
+from ._ptrcall import (
+    byte_ptr,
+    call_begin,
+    call_check,
+    call_end,
+    call_progress,
+    call_record,
+    call_rhs,
+    data_ptr,
+    row_ptr,
+)
+
 __all__ = ["Kernels", "borrowed", "keep_alive", "encode", "decode", "register_kind", "kernels",
            "model_make_work", "model_rhs", "model_begin_step", "model_end_step", "model_check",
-           "model_record", "model_progress", "model_state_size", "model_bind", "model_rhs_bound"]
+           "model_record", "model_progress", "model_state_size", "model_bind", "model_rhs_bound",
+           "HOOKS", "no_step_hook"]
 
 
 # Numba's pedantic SSA check warns about the renamed variables of the kernels inlined
@@ -152,6 +165,13 @@ class Kernels(NamedTuple):
     size: int  # length of the state x (a compile-time constant of the loops)
 
 
+def no_step_hook(fn):
+    """Mark a kind's ``begin_step`` / ``end_step`` kernel as doing nothing: linked loops
+    then skip its call (:mod:`rebdyn.integrate.link`)."""
+    fn.noop = True
+    return fn
+
+
 _KINDS: dict[int, Callable] = {}
 _BUILT: dict[int, Kernels] = {}
 
@@ -201,6 +221,20 @@ def _literal(mid) -> int | None:
     return mid.literal_value if isinstance(mid, types.IntegerLiteral) else None
 
 
+#: Linked hooks in place of a model id (:mod:`rebdyn.integrate.link`): ``(addresses,
+#: size)``, the machine-code addresses ``(rhs, begin_step, end_step, check, record,
+#: progress)`` (six ``int64``) and the state length as a literal (the loops' small loops
+#: keep a constant length and unroll: a run-time length cost 20 % of an RK4 step);
+#: ``par`` is then ``(context buffer,)``, ``work`` empty. A loop compiled for them
+#: serves every model of that state length (``docs/core.md``, "Compile once").
+HOOKS = types.UniTuple(types.int64, 6)
+
+
+def _hooks(mid) -> bool:
+    return (isinstance(mid, types.BaseTuple) and len(mid) == 2 and mid.types[0] == HOOKS
+            and isinstance(mid.types[1], types.IntegerLiteral))
+
+
 # Pure-Python stubs: only their compiled overloads (below) are ever called.
 def model_make_work(mid, par):  # pragma: no cover
     """Compiled: the scratch arrays the kernels of model ``mid`` work in."""
@@ -222,12 +256,12 @@ def model_end_step(mid, x, par, work):  # pragma: no cover
     raise NotImplementedError("compiled code only")
 
 
-@njit(cache=True, inline="always")
-def model_bind(mid, par, work):
-    """``ctx`` for :func:`model_rhs_bound`: a pointer to a copy of ``(par, work)`` in a
-    stack slot of the calling loop (inlined into it in Numba's IR, so that the slot
-    is the loop's own; use ``ctx`` only there)."""
-    return _stash((par, work))
+def model_bind(mid, par, work):  # pragma: no cover
+    """Compiled: ``ctx`` for :func:`model_rhs_bound`. For a model id, a pointer to a copy
+    of ``(par, work)`` in a stack slot of the calling loop (inlined into it in Numba's
+    IR, so that the slot is the loop's own; use ``ctx`` only there); for linked hooks,
+    the model's context buffer ``par[0]``."""
+    raise NotImplementedError("compiled code only")
 
 
 def model_rhs_bound(mid, t, x, dx, ctx):  # pragma: no cover
@@ -257,6 +291,9 @@ def model_state_size(mid):  # pragma: no cover
 
 @overload(model_state_size, prefer_literal=True, jit_options=_FORCE)
 def _ov_state_size(mid):
+    if _hooks(mid):
+        n2 = int(mid.types[1].literal_value)
+        return lambda mid: n2
     m = _literal(mid)
     if m is None:
         return None
@@ -266,6 +303,8 @@ def _ov_state_size(mid):
 
 @overload(model_make_work, prefer_literal=True, jit_options=_FORCE)
 def _ov_make_work(mid, par):
+    if _hooks(mid):
+        return lambda mid, par: ()
     m = _literal(mid)
     if m is None:
         return None
@@ -312,6 +351,11 @@ def _bound_rhs(m: int):
 
 @overload(model_rhs_bound, prefer_literal=True, jit_options=_FORCE)
 def _ov_rhs_bound(mid, t, x, dx, ctx):
+    if _hooks(mid):
+        def linked(mid, t, x, dx, ctx):
+            call_rhs(mid[0][0], t, data_ptr(x), data_ptr(dx), ctx)
+
+        return linked
     m = _literal(mid)
     if m is None:
         return None
@@ -325,6 +369,12 @@ def _ov_rhs_bound(mid, t, x, dx, ctx):
 
 @overload(model_begin_step, prefer_literal=True, jit_options=_FORCE)
 def _ov_begin_step(mid, t, x, par, work):
+    if _hooks(mid):
+        def linked(mid, t, x, par, work):
+            if mid[0][1] != 0:
+                call_begin(mid[0][1], t, data_ptr(x), byte_ptr(par[0]))
+
+        return linked
     m = _literal(mid)
     if m is None:
         return None
@@ -338,6 +388,12 @@ def _ov_begin_step(mid, t, x, par, work):
 
 @overload(model_end_step, prefer_literal=True, jit_options=_FORCE)
 def _ov_end_step(mid, x, par, work):
+    if _hooks(mid):
+        def linked(mid, x, par, work):
+            if mid[0][2] != 0:
+                call_end(mid[0][2], data_ptr(x), byte_ptr(par[0]))
+
+        return linked
     m = _literal(mid)
     if m is None:
         return None
@@ -351,6 +407,8 @@ def _ov_end_step(mid, x, par, work):
 
 @overload(model_check, prefer_literal=True, jit_options=_FORCE)
 def _ov_check(mid, x, par):
+    if _hooks(mid):
+        return lambda mid, x, par: call_check(mid[0][3], data_ptr(x), byte_ptr(par[0]))
     m = _literal(mid)
     if m is None:
         return None
@@ -364,6 +422,17 @@ def _ov_check(mid, x, par):
 
 @overload(model_record, prefer_literal=True, jit_options=_FORCE)
 def _ov_record(mid, par, work, k, out_F, out_Fe):
+    if _hooks(mid):
+        if out_F.ndim == 3:  # forces per support: rows (S, 5) and (5,)
+            def linked(mid, par, work, k, out_F, out_Fe):
+                call_record(mid[0][4], byte_ptr(par[0]), row_ptr(out_F, k), row_ptr(out_Fe, k),
+                            out_F.shape[1], out_F.shape[2])
+        else:
+            def linked(mid, par, work, k, out_F, out_Fe):
+                call_record(mid[0][4], byte_ptr(par[0]), row_ptr(out_F, k), row_ptr(out_Fe, k),
+                            out_F.shape[1], out_Fe.shape[1])
+
+        return linked
     m = _literal(mid)
     if m is None:
         return None
@@ -377,6 +446,8 @@ def _ov_record(mid, par, work, k, out_F, out_Fe):
 
 @overload(model_progress, prefer_literal=True, jit_options=_FORCE)
 def _ov_progress(mid, par, t):
+    if _hooks(mid):
+        return lambda mid, par, t: call_progress(mid[0][5], byte_ptr(par[0]), t)
     m = _literal(mid)
     if m is None:
         return None
@@ -386,3 +457,12 @@ def _ov_progress(mid, par, t):
         f(par, t)
 
     return impl
+
+
+@overload(model_bind, prefer_literal=True, inline="always")
+def _ov_bind(mid, par, work):
+    if _hooks(mid):
+        return lambda mid, par, work: byte_ptr(par[0])
+    if _literal(mid) is None:
+        return None
+    return lambda mid, par, work: _stash((par, work))

@@ -21,7 +21,8 @@ from numba import literally, njit
 from ..errors import InputError
 from ..system import Packed, System
 from . import RK4, RK4_STABILITY, SaveAt
-from ._common import LOOP_OPTIONS, Raw, failure, specialised, watched
+from ._common import LOOP_OPTIONS, Raw, failure, watched
+from ._loops import prepare_loop
 from .model import (
     borrowed,
     keep_alive,
@@ -36,7 +37,7 @@ from .model import (
     model_state_size,
 )
 
-__all__ = ["rk4_loop", "rk4_entry", "run_rk4", "rk4_step_size", "rk4_prepare"]
+__all__ = ["rk4_loop", "rk4_entry", "rk4_linked", "run_rk4", "rk4_step_size", "rk4_prepare"]
 
 
 @njit(cache=True, inline="always")
@@ -161,12 +162,14 @@ def run_rk4(
     out_F = np.zeros((nsave, n))
     out_Fe = np.zeros((nsave, n))
     xfail = np.zeros(2 * n)
-    args = (packed.mid, x0, dt, nsteps, s_tr, save.every, packed.args,
-            (out_t, out_x, out_F, out_Fe, xfail))
-    loop, compile_seconds = specialised(rk4_entry, args)
+    loop, args, compile_seconds, owner = prepare_loop(
+        (rk4_entry, rk4_linked), packed.mid, packed.args,
+        lambda model, par: (model, x0, dt, nsteps, s_tr, save.every, par,
+                            (out_t, out_x, out_F, out_Fe, xfail)))
     t0 = time.perf_counter()
     status, step, saved = watched(loop, args, packed.progress_cell, t_end, progress)
     elapsed = time.perf_counter() - t0
+    del owner
     if status != 0:
         raise failure(
             system,
@@ -191,3 +194,11 @@ def run_rk4(
             "stability_number": -1.0 if omega is None else dt * omega,
         },
     )
+
+
+@njit(**LOOP_OPTIONS)
+def rk4_linked(hooks, size, x0, dt, nsteps, s_tr, every, par, out):
+    """The compiled RK4 loop over linked hooks (:mod:`rebdyn.integrate.link`): one
+    machine-code version for every model."""
+    literally(size)
+    return rk4_loop((hooks, size), x0, dt, nsteps, s_tr, every, par, out)

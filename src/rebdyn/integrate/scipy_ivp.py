@@ -18,9 +18,12 @@ from ..errors import InputError
 from ..system import Packed, System
 from . import SaveAt, ScipyIVP
 from ._common import Raw, atol_vector, failure, refuse_step_reading, save_times, specialised
-from .model import model_make_work, model_record, model_rhs
+from ._loops import loops_mode
+from ._ptrcall import byte_ptr
+from .model import model_make_work, model_record, model_rhs, model_rhs_bound
 
-__all__ = ["run_scipy", "compiled_rhs_function", "rhs_entry", "forces_entry", "work_entry"]
+__all__ = ["run_scipy", "compiled_rhs_function", "rhs_entry", "forces_entry", "work_entry",
+           "rhs_linked", "forces_linked"]
 
 
 @njit(cache=True)
@@ -35,6 +38,26 @@ def rhs_entry(mid, t, x, dx, par, work):
     """``dx = X(x, t)`` of model ``mid``, one compiled version per id."""
     literally(mid)
     model_rhs(mid, t, x, dx, par, work)
+
+
+@njit(cache=True)
+def rhs_linked(hooks, size, t, x, dx, ctx):
+    """``dx = X(x, t)`` through linked hooks (:mod:`rebdyn.integrate.link`), ``ctx`` the
+    model's context buffer: one compiled version for every model."""
+    literally(size)
+    model_rhs_bound((hooks, size), t, x, dx, byte_ptr(ctx))
+
+
+@njit(cache=True)
+def forces_linked(hooks, size, ts, xs, Fb, Fe, par):
+    """:func:`forces_entry` through linked hooks."""
+    literally(size)
+    m = (hooks, size)
+    dx = np.empty(xs.shape[1])
+    ctx = byte_ptr(par[0])
+    for k in range(ts.shape[0]):
+        model_rhs_bound(m, ts[k], xs[k], dx, ctx)
+        model_record(m, par, (), k, Fb, Fe)
 
 
 @njit(cache=True)
@@ -53,19 +76,32 @@ def compiled_rhs_function(packed: Packed):
     compiled right-hand side of the packed model, and the seconds its
     compilation (or cache load) took."""
     n2 = 2 * packed.ndof
-    mid = packed.mid
-    make, s1 = specialised(work_entry, (mid, packed.args))
-    work = make(mid, packed.args)
     x0 = np.zeros(n2)
-    rhs, s2 = specialised(rhs_entry, (mid, 0.0, x0, np.empty(n2), packed.args, work))
-    par = packed.args
+    if loops_mode() == "inlined":
+        mid, par = packed.mid, packed.args
+        make, s1 = specialised(work_entry, (mid, par))
+        work = make(mid, par)
+        rhs, s2 = specialised(rhs_entry, (mid, 0.0, x0, np.empty(n2), par, work))
 
-    def f(t, x):
+        def f(t, x):
+            dx = np.empty(n2)
+            rhs(mid, float(t), np.ascontiguousarray(x, dtype=np.float64), dx, par, work)
+            return dx
+
+        return f, s1 + s2
+    from .link import link
+
+    linked = link(packed.mid, packed.args)  # f holds it: the context's arrays live with f
+    rhs, s2 = specialised(rhs_linked, (linked.hooks, linked.size, 0.0, x0, np.empty(n2),
+                                       linked.par[0]), literal=1)
+
+    def f(t, x, linked=linked):
         dx = np.empty(n2)
-        rhs(mid, float(t), np.ascontiguousarray(x, dtype=np.float64), dx, par, work)
+        rhs(linked.hooks, linked.size, float(t), np.ascontiguousarray(x, dtype=np.float64), dx,
+            linked.par[0])
         return dx
 
-    return f, s1 + s2
+    return f, linked.seconds + s2
 
 
 def _counting(method: str):
@@ -128,9 +164,18 @@ def run_scipy(system: System, packed: Packed, x0: np.ndarray, t_end: float, solv
     xs = np.ascontiguousarray(sol.y.T)
     Fb = np.zeros((ts.size, n))
     Fe = np.zeros((ts.size, n))
-    fargs = (packed.mid, np.ascontiguousarray(sol.t), xs, Fb, Fe, packed.args)
-    forces, _ = specialised(forces_entry, fargs)
-    forces(*fargs)
+    tk = np.ascontiguousarray(sol.t)
+    if loops_mode() == "inlined":
+        fargs = (packed.mid, tk, xs, Fb, Fe, packed.args)
+        forces, _ = specialised(forces_entry, fargs)
+        forces(*fargs)
+    else:
+        from .link import link
+
+        linked = link(packed.mid, packed.args)
+        fargs = (linked.hooks, linked.size, tk, xs, Fb, Fe, linked.par)
+        forces, _ = specialised(forces_linked, fargs, literal=1)
+        forces(*fargs)
     if progress is not None:
         progress(t_end, t_end)  # a Python-level solver: no live progress
     return Raw(sol.t, xs, Fb, Fe,

@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from .. import equations as eq
-from ..bearings.kernels import bearing_eval
+from ..bearings.kernels import bearing_eval, plain
 from ..errors import InputError
 from ..forces import FM_AFFINE, FM_RESTORING
 from ..forces._tables import periodic_weights
@@ -58,7 +58,7 @@ def _rotor_j(t, x, p, J):
     for i in range(5):
         u5[i] = x[i] if i < n else 0.0
     if si[eq.SI_FM] == FM_RESTORING:
-        bearing_eval(si[eq.SI_KIND], ipar, fpar, u5, phi, fb, Kb, q, True)
+        bearing_eval(si[eq.SI_KIND], ipar, fpar, u5, phi, fb, Kb, q, plain(True))
     else:  # affine table: K(phi) interpolated like the force
         i0, i1, i2, i3, w0, w1, w2, w3 = periodic_weights(phi, sf[eq.SF_TABPHI],
                                                           sf[eq.SF_PERIOD], tab.shape[0])
