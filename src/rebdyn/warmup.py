@@ -25,7 +25,8 @@ import os
 import time
 from dataclasses import dataclass
 
-__all__ = ["Task", "SupportsTask", "tasks", "supports_tasks", "run_task", "prime", "DONE_FILE"]
+__all__ = ["Task", "SupportsTask", "tasks", "supports_tasks", "run_task", "prime", "DONE_FILE",
+           "compiled_functions", "listing"]
 
 #: Force models (``model.force``, ``model.reading``) primed for every case.
 MODELS = (
@@ -215,6 +216,36 @@ def _mark_done(cache_dir: str, labels) -> None:
     os.makedirs(cache_dir, exist_ok=True)
     atomic_write_text(os.path.join(cache_dir, DONE_FILE),
                       json.dumps(sorted(_done(cache_dir) | set(labels)), indent=0))
+
+
+def compiled_functions(cache_dir: str) -> dict[str, int]:
+    """The compiled functions in a Numba cache folder and their number of versions
+    (one ``.nbc`` file each, named ``<module>.<function>-<line>.<python>.<k>.nbc``)."""
+    import re
+    from pathlib import Path
+
+    out: dict[str, int] = {}
+    for f in Path(cache_dir).glob("*/*.nbc"):
+        m = re.match(r"(.+)-\d+\.py\d+\.\d+\.nbc$", f.name)
+        if m:
+            out[m.group(1)] = out.get(m.group(1), 0) + 1
+    return dict(sorted(out.items()))
+
+
+def listing(full: bool = False) -> list[str]:
+    """``rebdyn warmup --list``: the warm-up's runs, whether this cache holds each, and the
+    compiled functions the cache holds (with their number of versions), counted."""
+    from . import numba_cache_dir
+
+    done = _done(numba_cache_dir)
+    runs = [t.label() for t in tasks(full)] + [FLEXIBLE]
+    lines = [f"{'primed' if r in done else 'to run'}  {r}" for r in runs]
+    funcs = compiled_functions(numba_cache_dir)
+    lines += [f"{k:>3}  {name}" for name, k in funcs.items()]
+    lines.append(f"{len(runs)} warm-up runs ({sum(r in done for r in runs)} primed); "
+                 f"{sum(funcs.values())} compiled versions of {len(funcs)} functions in "
+                 f"{numba_cache_dir}")
+    return lines
 
 
 def prime(jobs: int | None = None, full: bool = False, report=print, force: bool = False

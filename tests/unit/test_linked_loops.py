@@ -1,6 +1,10 @@
 """The linked loops (``docs/core.md``, "Compile once: the linked loops"): each time loop
 compiled once for every model, the model's hooks called by address. They give the bits
-of the inlined loops (one per model id), and one compiled loop serves several models."""
+of the inlined loops (one per model id), and one compiled loop serves several models.
+
+All ``slow`` (``make test-thorough`` runs them): the linked loops are not the default,
+so each test compiles a model's hooks that no warm-up primes (60-140 s each, measured in
+a fresh clone's ``make test``)."""
 
 import math
 
@@ -16,6 +20,14 @@ from rebdyn.integrate.link import link
 from rebdyn.integrate.rk4 import rk4_linked
 from rebdyn.simulation import paper_case, simulate
 
+pytestmark = pytest.mark.slow
+
+TVS = {"force": "time-varying-stiffness", "reference_load": [0, 3000, 0, 0, 0]}
+
+
+def _case(force):
+    return paper_case(**TVS) if force == TVS["force"] else paper_case(force=force)
+
 
 def _both(call):
     with loops("linked"):
@@ -27,7 +39,7 @@ def _both(call):
 
 @pytest.mark.parametrize("force", ["restoring", "wang-zhu", "time-varying-stiffness"])
 def test_linked_rk4_gives_the_bits_of_the_inlined_loop(force):
-    s = paper_case(force=force)
+    s = _case(force)
     a, b = _both(lambda: simulate(s, 0.005, RK4(steps_per_rev=128), SaveAt(every=4)))
     for v in ("u", "v", "Fb", "Fe"):
         assert np.array_equal(a[v].values, b[v].values), v
@@ -46,7 +58,7 @@ def test_linked_adaptive_loops_give_the_bits_and_steps_of_the_inlined_ones(solve
 
 
 def test_linked_batch_gives_the_bits_of_simulate_per_point():
-    systems = [paper_case(), paper_case(force="time-varying-stiffness")]
+    systems = [paper_case(), _case(TVS["force"])]
     with loops("linked"):
         got = simulate_batch(systems, 0.003, RK4(steps_per_rev=128), SaveAt(every=4))
     for s, ds in zip(systems, got, strict=True):
@@ -60,8 +72,8 @@ def test_one_compiled_loop_serves_every_model_of_a_state_length():
     version of each loop (the models are arguments, not types)."""
     before = {e: len(e.signatures) for e in (rk4_linked, dop853_linked)}
     with loops("linked"):
-        for force in ("restoring", "time-varying-stiffness"):
-            s = paper_case(force=force)
+        for force in ("restoring", TVS["force"]):
+            s = _case(force)
             simulate(s, 0.002, RK4(steps_per_rev=64))
             simulate(s, 0.002, Adaptive(rtol=1e-6, method="dop853"))
         simulate(paper_case(force="wang-zhu"), 0.002, RK4(steps_per_rev=64))

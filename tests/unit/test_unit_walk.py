@@ -120,7 +120,7 @@ OTHER_OPTIONS = {
     "modes": {"--dofs", "--plot", "--set", "--json", "--shapes", "--cycle-points"},
     "continue": {"--parameter", "--set", "--plot", "--sweep", "--out", "--switch",
                  "--ds-max", "--max-points", "--json"},
-    "warmup": {"--jobs", "--all", "--quiet", "--force"},
+    "warmup": {"--jobs", "--all", "--quiet", "--force", "--list"},
     "diagnose": {"--bearing", "--signal", "--spec", "--prewhiten", "--plot", "--json",
                  "--channel", "--units", "--tach", "--ppr"},
     "flexible": {"--out", "--set", "--json", "--cycle-points"},

@@ -54,3 +54,20 @@ def test_an_interrupted_warmup_keeps_what_it_finished(folder):
     ran.clear()
     warmup.prime(jobs=1, report=lambda line: None)
     assert ran == [runs[1].label(), FLEXIBLE]  # the first run is not repeated
+
+
+def test_the_list_counts_the_runs_and_the_compiled_functions(folder):
+    path, runs, ran, _ = folder
+    mod = path / "rebdyn_0123"
+    mod.mkdir()
+    for k in (1, 2):
+        (mod / f"rk4.rk4_entry-199.py311.{k}.nbc").write_bytes(b"")
+    (mod / "rk4.rk4_entry-199.py311.nbi").write_bytes(b"")
+    (mod / "link.hook_rhs-46.py311.1.nbc").write_bytes(b"")
+    lines = warmup.listing()
+    assert lines[:3] == [f"to run  {r.label()}" for r in runs] + [f"to run  {FLEXIBLE}"]
+    assert "  2  rk4.rk4_entry" in lines and "  1  link.hook_rhs" in lines
+    assert lines[-1].startswith("3 warm-up runs (0 primed); 3 compiled versions of 2 functions")
+    warmup.prime(jobs=1, report=lambda line: None)
+    assert warmup.listing()[-1].startswith("3 warm-up runs (3 primed)")
+    assert ran  # the list itself ran nothing: prime did

@@ -412,10 +412,10 @@ def plain(b):
     argument types, and a literal ``True`` or ``False`` passed from compiled code is a
     type of its own: ``bearing_eval(..., True)`` compiled the whole tree of bearing
     kernels once more beside the ``bool`` of the Python-level calls. ``plain(True)``
-    shares that version. The hot right-hand sides (the restoring force, the supported
-    rotor) keep their literal ``False``: its folded version runs 5-12 % faster on the
-    five-coordinate and ball paths (docs/core.md, "Fewer versions of the bearing
-    kernels")."""
+    shares that version. The hot force evaluations (the restoring force, the supported
+    rotor, the flexible rotor's force-only calls) keep their literal ``False``: its
+    folded version runs 5-12 % faster on the five-coordinate and ball paths
+    (docs/core.md, "Fewer versions of the bearing kernels")."""
     return bool(np.bool_(b))
 
 

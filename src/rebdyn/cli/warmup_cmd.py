@@ -13,6 +13,8 @@ def warmup_cmd(
     quiet: bool = typer.Option(False, "--quiet", help="Print only the total."),
     force: bool = typer.Option(False, "--force", help="Run again what a warm-up finished "
                                "before in this cache."),
+    show: bool = typer.Option(False, "--list", help="List the runs and the compiled "
+                              "functions the cache holds, counted; compile nothing."),
 ) -> None:
     """Compile every kernel and time loop the built-in cases use, into the cache.
 
@@ -22,7 +24,11 @@ def warmup_cmd(
 
     Example: rebdyn warmup --jobs 2
     """
-    from ..warmup import prime
+    from ..warmup import listing, prime
+
+    if show:
+        print("\n".join(listing(full)))
+        return
 
     def report(line: str) -> None:
         if not quiet or line.startswith("warm-up done"):

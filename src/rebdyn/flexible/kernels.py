@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..bearings.kernels import bearing_eval
+from ..bearings.kernels import bearing_eval, plain
 
 __all__ = ["support_forces", "static_newton", "rk4_run", "central_run", "newmark_run"]
 
@@ -114,7 +114,7 @@ def static_newton(K, F, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, nel, 
         fb = np.zeros(n)
         J = np.zeros((n, n))
         _support_forces(p, 0.0, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, J,
-                        True, Wrec, u, W, Kb, q)
+                        plain(True), Wrec, u, W, Kb, q)
         return F - K @ p - fb, K + J, np.sum(np.abs(fb))
 
     p = np.zeros(n)
@@ -445,7 +445,7 @@ def newmark_run(p0, v0, M, K, C, G, Fs, Bu, amt, ang, w0, wdot, dt, nsteps, ever
             fb[:] = 0.0
             J = c0 * M + c1 * D + K
             _support_forces(x, th, kinds, ipar, ioff, fpar, foff, sidx, ratio, cage0, fb, J,
-                            True, Wrec, u, W, Kb, q)
+                            plain(True), Wrec, u, W, Kb, q)
             R = M @ an + D @ vn + K @ x + fb - F
             dx = np.linalg.solve(J, -R)
             x = x + dx
