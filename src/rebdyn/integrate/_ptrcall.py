@@ -187,7 +187,8 @@ def store_context(typingctx, buf, tup):
 
 @intrinsic
 def load_context(typingctx, ptr):
-    """The tuple that :func:`store_context` wrote at ``ptr`` (a ``CPointer`` of its type)."""
+    """The tuple that :func:`store_context` (or ``model._stash``) wrote at ``ptr`` (a
+    ``CPointer`` of its type)."""
     if not (isinstance(ptr, types.CPointer) and isinstance(ptr.dtype, types.BaseTuple)):
         return None
 

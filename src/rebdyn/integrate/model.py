@@ -60,6 +60,7 @@ from ._ptrcall import (
     call_record,
     call_rhs,
     data_ptr,
+    load_context,
     row_ptr,
 )
 
@@ -123,32 +124,6 @@ def _stash(typingctx, tup):
         return slot
 
     return types.CPointer(tup)(tup), codegen
-
-
-@intrinsic
-def _unstash(typingctx, ptr):
-    """The tuple that :func:`_stash` stored at ``ptr``."""
-    if not (isinstance(ptr, types.CPointer) and isinstance(ptr.dtype, types.BaseTuple)):
-        return None
-
-    def codegen(context, builder, sig, args):
-        model = context.data_model_manager[ptr.dtype]
-        return model.from_data(builder, builder.load(args[0]))
-
-    return ptr.dtype(ptr), codegen
-
-
-@intrinsic
-def _data(typingctx, arr):
-    """The data pointer of a C-contiguous 1-D float64 array (others do not type)."""
-    if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.ndim == 1
-            and arr.layout == "C"):
-        return None
-
-    def codegen(context, builder, sig, args):
-        return context.make_array(arr)(context, builder, value=args[0]).data
-
-    return types.CPointer(types.float64)(arr), codegen
 
 
 class Kernels(NamedTuple):
@@ -342,7 +317,7 @@ def _bound_rhs(m: int):
         n2 = int(kernels(m).size)
 
         def bound(t, px, pdx, ctx):
-            par, work = _unstash(ctx)
+            par, work = load_context(ctx)
             f(t, carray(px, (n2,)), carray(pdx, (n2,)), par, work)
 
         got = _BOUND[m] = njit(error_model="python")(bound)
@@ -362,7 +337,7 @@ def _ov_rhs_bound(mid, t, x, dx, ctx):
     g = _bound_rhs(m)
 
     def impl(mid, t, x, dx, ctx):
-        g(t, _data(x), _data(dx), ctx)
+        g(t, data_ptr(x), data_ptr(dx), ctx)
 
     return impl
 
