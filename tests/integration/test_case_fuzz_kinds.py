@@ -297,3 +297,24 @@ def _numbers(obj):
     elif isinstance(obj, list):
         for v in obj:
             yield from _numbers(v)
+
+
+@pytest.mark.parametrize("name, k, label", [
+    # found by `make test-thorough` (400 mutants a kind): a load no bearing displacement
+    # balances was "computation failed" (exit 1) from `case check`; a segment of 1e24 m
+    # made the flexible reduction's solve raise a traceback (numpy's LinAlgError)
+    ("balanced-rotor", 339, "loads.fy = 1000000000000000000000000000000 (huge)"),
+    ("flexible-rotor", 87, "rotor.segments.2.1 = '1e30 um' (huge)"),
+])
+def test_the_thorough_runs_findings_are_refused_in_one_line(name, k, label, tmp_path):
+    rng = random.Random(f"{SEED}-{name}")
+    got = None
+    for i, m in enumerate(mutants(name, rng, k + 1)):
+        if i == k:
+            got = m
+    assert got is not None and got[0] == label, got and got[0]
+    f = tmp_path / "m.toml"
+    f.write_text(got[2], encoding="utf-8", errors="surrogatepass")
+    rc, out, err, warned = _cli(["case", "check", str(f)])
+    _one_line(f"{name} mutant {k}: {label}", rc, err, warned)
+    assert "invalid" in err

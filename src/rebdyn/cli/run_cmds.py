@@ -416,7 +416,12 @@ def case_check(
         return
     c, base = read_case(file, sets)
     if resolve_objects:
-        plan = resolve(c, base)
+        from ..errors import ComputationError, InputError
+
+        try:
+            plan = resolve(c, base)
+        except ComputationError as exc:  # e.g. a load no displacement of the bearing carries
+            raise InputError(f"{file} is invalid: {exc}") from None
         w = plan.system.speed.start
         print(f"{file}: valid ({c.model.force}, {c.integrator.method}, "
               f"{w * 30 / math.pi:.0f} rpm, {plan.duration:g} s)")

@@ -30,6 +30,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
 from ..cases.fields import Bool, Int, Q, Real, Strict, si, table_error, unique
@@ -243,9 +244,20 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
                                  si(u.angle, "angle", f"unbalance[{i}].angle")))
     cutoff = si(case.reduction.cutoff, "angular_velocity", "reduction.cutoff")
     d = case.damping
-    return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
-                          alpha=si(d.alpha, "rate", "damping.alpha"),
-                          beta=si(d.beta, "time", "damping.beta"), zeta=d.zeta)
+    try:
+        return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
+                              alpha=si(d.alpha, "rate", "damping.alpha"),
+                              beta=si(d.beta, "time", "damping.beta"), zeta=d.zeta)
+    except np.linalg.LinAlgError as exc:  # e.g. a segment of 1e24 m: K overflows
+        dims = [v for seg in (case.rotor.segments or []) for v in seg]
+        span = (f" (segment lengths and diameters from {min(map(_metres, dims)):.4g} to "
+                f"{max(map(_metres, dims)):.4g} m)" if dims else "")
+        raise InputError(f"rotor is invalid: its finite-element matrices cannot be reduced "
+                         f"({exc}){span}: the shaft's dimensions must be physical") from None
+
+
+def _metres(v) -> float:
+    return si(v, "length", "rotor.segments")
 
 
 def run_settings(case: FlexibleCase) -> dict:
