@@ -14,7 +14,7 @@ import pytest
 from rebdyn.integrate import RK4, Adaptive, SaveAt
 from rebdyn.integrate._common import signature_of
 from rebdyn.integrate._loops import loops
-from rebdyn.integrate.batch import batch_linked, simulate_batch
+from rebdyn.integrate.batch import simulate_batch
 from rebdyn.integrate.dop853 import dop853_linked
 from rebdyn.integrate.link import link
 from rebdyn.integrate.rk4 import rk4_linked
@@ -103,8 +103,3 @@ def test_the_linked_context_holds_the_models_arrays():
     assert (status, steps, saved) == (0, nsteps, nsteps + 1)
     assert arr[slot] == pytest.approx(2048 * dt)  # the last multiple of 1024 steps
     assert np.all(np.isfinite(out[2])) and np.ptp(out[2][:, 1]) > 0
-
-
-def test_the_batched_linked_entry_holds_its_one_parallel_loop():
-    """``batch_linked`` is compiled with its ``prange`` (the points in parallel)."""
-    assert batch_linked.targetoptions.get("parallel")

@@ -198,8 +198,8 @@ def _literal(mid) -> int | None:
 
 #: Linked hooks in place of a model id (:mod:`rebdyn.integrate.link`): ``(addresses,
 #: size)``, the machine-code addresses ``(rhs, begin_step, end_step, check, record,
-#: progress)`` (six ``int64``) and the state length as a literal (the loops' small loops
-#: keep a constant length and unroll: a run-time length cost 20 % of an RK4 step);
+#: progress)`` (six ``int64``) and the state length as a literal (so the loops' small
+#: loops have a constant length, as in the inlined loops; a gain not shown, docs/core.md);
 #: ``par`` is then ``(context buffer,)``, ``work`` empty. A loop compiled for them
 #: serves every model of that state length (``docs/core.md``, "Compile once").
 HOOKS = types.UniTuple(types.int64, 6)
