@@ -138,7 +138,7 @@ def _line_search_start(model: BearingModel, W, phi, active, scale):
                 if np.any(wedge) else ""
             )
             raise ComputationError(
-                f"static equilibrium under {W.tolist()} at cage angle {phi!r} rad: no "
+                f"static equilibrium under {W.tolist()} at cage angle {float(phi):.6g} rad: no "
                 f"displacement up to {MAX_DISPLACEMENT} m balances the load{why}"
             )
     t = brentq(f, 0.0, t_hi, xtol=1e-16, rtol=1e-14, maxiter=500)
