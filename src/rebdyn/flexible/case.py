@@ -20,8 +20,8 @@ A case names its rotor in one of two ways, and its supports by node::
 
 Plus ``[loads] gravity`` and ``[[loads.points]] node/fx/fy/mx/my`` (static forces and
 moments at nodes), ``[[unbalance]] node/amount/angle``, ``[damping] alpha, beta,
-zeta`` and ``[run] speed, speed_end, t_end, method, dt, every``; numbers are SI or unit
-strings; every error is one line naming the key, the value and the rule.
+zeta, zeta_interface`` and ``[run] speed, speed_end, t_end, method, dt, every``; numbers
+are SI or unit strings; every error is one line naming the key, the value and the rule.
 """
 
 from __future__ import annotations
@@ -117,7 +117,8 @@ class UnbalanceTable(Strict):
 class DampingTable(Strict):
     alpha: Q("rate", ge=0) = 0.0  # a rate (1/s)
     beta: Q("time", ge=0) = 0.0
-    zeta: Real = Field(0.0, ge=0, lt=1)
+    zeta: Real = Field(0.0, ge=0, lt=1)  # of the system's modes at rest (Eq. F5)
+    zeta_interface: Real = Field(0.0, ge=0, lt=1)  # of the fixed-interface modes
 
 
 class RunTable(Strict):
@@ -269,7 +270,7 @@ def build_flexible_system(case: FlexibleCase, base: Path | None = None):
         return FlexibleSystem(rotor, sups, cutoff, gravity=case.loads.gravity, unbalance=unb,
                               alpha=si(d.alpha, "rate", "damping.alpha"),
                               beta=si(d.beta, "time", "damping.beta"), zeta=d.zeta,
-                              loads=loads)
+                              zeta_interface=d.zeta_interface, loads=loads)
     except np.linalg.LinAlgError as exc:  # e.g. a segment of 1e24 m: K overflows
         dims = [v for seg in (case.rotor.segments or []) for v in seg]
         span = (f" (segment lengths and diameters from {min(map(_metres, dims)):.4g} to "

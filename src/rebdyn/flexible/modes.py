@@ -151,8 +151,8 @@ def modes_at(lin: FlexLinear, speed: float, *, model: str = "reduced",
              degenerate: float = 1e-7) -> list[Mode]:
     """The modes at shaft speed ``speed`` (rad/s), by increasing frequency, of the
     Craig-Bampton model (``model="reduced"``) or of the unreduced one (``"full"``, without
-    the modal damping ``zeta``). ``Mode.shape`` is over the physical DOFs (4 per node, then
-    x, y per housing), normalised to unit kinetic-energy weight."""
+    ``zeta_interface``; ``zeta`` on its own modes). ``Mode.shape`` is over the physical
+    DOFs (4 per node, then x, y per housing), normalised to unit kinetic-energy weight."""
     system = lin.system
     Mf, Kf, Cf, Gf = system.full_matrices(lin.kbar)
     if model == "reduced":

@@ -6,8 +6,9 @@ Supports sit at nodes; each bearing sees its node's ``[x, y, 0, theta_x, theta_y
 ``K``/``C`` (5 x 5, rows ``uz`` dropped) join the reduced matrices; a rolling bearing's
 reaction and Jacobian come from the compiled :func:`rebdyn.bearings.kernels.bearing_eval`
 inside the loops of :mod:`rebdyn.flexible.kernels`. Damping: the shaft's ``C`` (ROSS's
-``C0``), Rayleigh ``alpha M + beta K`` of the full model, and a modal damping ratio
-``zeta`` on the fixed-interface modes (``2 zeta w_i`` on ``eta_i``). Static loads: gravity
+``C0``), Rayleigh ``alpha M + beta K`` of the full model, a damping ratio ``zeta`` on
+the system's modes at rest (Eq. F5, :mod:`rebdyn.flexible.modal_damping`) and
+``zeta_interface`` on the fixed-interface modes (``2 zeta w_i`` on ``eta_i``). Static loads: gravity
 on every mass and :class:`FlexLoad` forces and moments at nodes, in ``F_static`` of every
 analysis (the equilibrium, the modes about it, the time runs).
 """
@@ -23,6 +24,7 @@ from ..bearings.linear import LinearBearing
 from ..bearings.model import BearingModel
 from ..errors import ComputationError, InputError
 from ..supports import GRAVITY, Housing
+from .modal_damping import modal_damping
 from .model import FlexibleRotor
 from .reduction import craig_bampton
 
@@ -127,13 +129,19 @@ class FlexibleSystem:
         Static forces and moments at nodes.
     probes : dict name -> node
         More named nodes in the results (supports and disks are named already).
-    alpha, beta, zeta : float
-        Rayleigh and modal damping.
+    alpha, beta : float
+        Rayleigh damping ``alpha M + beta K``.
+    zeta : float
+        Damping ratio of each system mode at rest (Eq. F5,
+        :mod:`rebdyn.flexible.modal_damping`).
+    zeta_interface : float
+        Damping ratio on each fixed-interface mode of the reduction basis (the reduced
+        model only).
     """
 
     def __init__(self, rotor: FlexibleRotor, supports, cutoff: float, *, gravity: bool = False,
                  unbalance=(), probes=None, alpha: float = 0.0, beta: float = 0.0,
-                 zeta: float = 0.0, loads=()):
+                 zeta: float = 0.0, zeta_interface: float = 0.0, loads=()):
         if not isinstance(rotor, FlexibleRotor):
             raise InputError(f"rotor of type {type(rotor).__name__} is invalid: give a "
                              "FlexibleRotor (rebdyn.flexible.from_ross)")
@@ -152,9 +160,13 @@ class FlexibleSystem:
         nodes = [s.node for s in self.supports]
         if len(set(nodes)) != len(nodes):
             raise InputError(f"support nodes = {nodes} are invalid: one support per node")
-        for k, v in (("alpha", alpha), ("beta", beta), ("zeta", zeta)):
+        for k, v in (("alpha", alpha), ("beta", beta), ("zeta", zeta),
+                     ("zeta_interface", zeta_interface)):
             if not (math.isfinite(v) and v >= 0):
                 raise InputError(f"{k} = {v!r} is invalid: it must be finite and >= 0")
+        for k, v in (("zeta", zeta), ("zeta_interface", zeta_interface)):
+            if v >= 1:
+                raise InputError(f"{k} = {v!r} is invalid: a damping ratio must be < 1")
         self.unbalance = tuple(unbalance)
         for u in self.unbalance:
             rotor.check_node(u.node, "unbalance node")
@@ -176,6 +188,7 @@ class FlexibleSystem:
         for k, v in (probes or {}).items():
             self.probes[k] = rotor.check_node(v, f"probe {k!r} node")
         self.alpha, self.beta, self.zeta = float(alpha), float(beta), float(zeta)
+        self.zeta_interface = float(zeta_interface)
         self.red = craig_bampton(rotor, nodes, cutoff)
         red = self.red
         # reduced coordinates of each support's x, y, theta_x, theta_y
@@ -202,7 +215,7 @@ class FlexibleSystem:
         G[:nr0, :nr0] = red.G
         nb = red.nb
         for i, w in enumerate(red.modal_frequencies):
-            C[nb + i, nb + i] += 2.0 * zeta * w * red.M[nb + i, nb + i]
+            C[nb + i, nb + i] += 2.0 * zeta_interface * w * red.M[nb + i, nb + i]
         f = np.zeros(rotor.n)
         if self.gravity:
             R = rotor.rigid_modes(0.0)
@@ -230,6 +243,14 @@ class FlexibleSystem:
         self.G = G
         self.M = M
         self.F_static = F
+        #: the rolling supports' cycle-averaged tangents the system modes of ``zeta`` are
+        #: taken with (None: no ``zeta``, or a linear support)
+        self.zeta_kbar = None
+        if self.zeta > 0.0:
+            from .modes import linearise  # modes builds on this module
+
+            self.zeta_kbar = linearise(self).kbar
+            self.C = C + modal_damping(M, self.tangent(self.zeta_kbar), self.zeta)
 
     # ---- linear analysis -------------------------------------------------------------------
     @property
@@ -274,8 +295,9 @@ class FlexibleSystem:
     def full_matrices(self, per_support=None):
         """``(M, K, C, G)`` of the unreduced model on the same supports and housings (the
         rotor's DOFs, then two per housing): the shaft's ``C``, Rayleigh ``alpha M + beta
-        K`` of the shaft, the supports' and housings' damping; no modal ``zeta`` (it is
-        defined on the fixed-interface modes only)."""
+        K`` of the shaft, the supports' and housings' damping, and ``zeta`` on the full
+        model's own modes at rest (Eq. F5, with the tangents ``zeta`` was built with); no
+        ``zeta_interface`` (it is defined on the fixed-interface modes only)."""
         rotor = self.rotor
         n = rotor.n
         N = n + 2 * len(self.housings)
@@ -301,6 +323,10 @@ class FlexibleSystem:
                 K += L.T @ np.asarray(k5)[np.ix_(LAT5, LAT5)] @ L
             if s.linear:
                 C += L.T @ s.bearing.damping[np.ix_(LAT5, LAT5)] @ L
+        if self.zeta > 0.0:
+            # the modes with the tangents zeta was built with
+            Kz = K if per_support is self.zeta_kbar else self.full_matrices(self.zeta_kbar)[1]
+            C = C + modal_damping(M, Kz, self.zeta)
         return M, K, C, G
 
     def eigenvalues(self, speed: float, per_support=None) -> np.ndarray:
