@@ -120,7 +120,7 @@ OTHER_OPTIONS = {
     "study": {"--out", "--scheduler", "--workers", "--batch", "--retry-failed",
               "--tls-ca-file", "--tls-cert", "--tls-key", "--set", "--json", "--quiet"},
     "modes": {"--dofs", "--plot", "--set", "--json", "--shapes", "--cycle-points", "--ucs",
-              "--stability"},
+              "--stability", "--combinations"},
     "continue": {"--parameter", "--set", "--plot", "--sweep", "--out", "--switch",
                  "--ds-max", "--max-points", "--json"},
     "warmup": {"--jobs", "--all", "--quiet", "--force", "--list"},

@@ -91,6 +91,11 @@ def modes_cmd(
                                    "mode over the speeds and the threshold speeds where one "
                                    "crosses zero; --plot then writes log decrement against "
                                    "speed."),
+    combinations: str = typer.Option(None, "--combinations", help="Combination lines "
+                                     "f_i + f_j or |f_i - f_j| of the modes named, e.g. "
+                                     "'1+2,2-1' (numbered as printed at the first speed), "
+                                     "drawn on the Campbell diagram with their crossings of "
+                                     "the excitation lines."),
 ) -> None:
     """Natural frequencies, whirl, mode kinds and critical speeds about the static equilibrium.
 
@@ -108,6 +113,10 @@ def modes_cmd(
         if f and Path(f).suffix.lower() not in FIGURE_FORMATS:
             raise InputError(f"{key} {f!r} is invalid: the figure file must end in one of "
                              f"{', '.join(FIGURE_FORMATS)}")
+    if combinations is not None and (ucs or stability):
+        raise InputError(f"--combinations {combinations!r} is invalid with "
+                         f"{'--ucs' if ucs else '--stability'}: the combination lines are "
+                         "drawn on the Campbell diagram of rebdyn modes without it")
     if ucs or stiffness is not None:  # docs/supports.md, "Undamped critical-speed map"
         if not ucs:
             raise InputError(f"--stiffness {stiffness!r} is invalid without --ucs: it is the "
@@ -126,14 +135,17 @@ def modes_cmd(
         from ..flexible.modes_cli import flexible_modes
 
         flexible_modes(case, speeds, sets, plot, shapes, json_out, cycle_points=cycle_points,
-                       stability=stability, dofs=dofs)
+                       stability=stability, dofs=dofs, combinations=combinations)
         return
     if cycle_points is not None and cycle_points < 8:
         raise InputError(f"--cycle-points {cycle_points} is invalid: give an integer >= 8")
     if stability:
         _stability(case, speeds, sets, dofs, cycle_points, plot, json_out)
         return
+    from ..analysis.combinations import combinations_of, crossing_text
+
     system, c, eq, points = modes_data(case, speeds, sets, dofs, cycle_points)
+    combos = combinations_of(c, combinations)
     if shapes:  # a rigid rotor's modes as whirl orbits along it (docs/supports.md)
         from ..analysis.modes import rigid_orbits, rigid_stations
         from ..plotting.modes import whirl_orbits_figure
@@ -146,9 +158,10 @@ def modes_cmd(
         from ..plotting.modes import plot_campbell
         from .common import write_axes
 
-        write_axes(lambda: plot_campbell(c, title=_title(case)), plot)
+        write_axes(lambda: plot_campbell(c, title=_title(case), combinations=combos), plot)
     if json_out:
-        print_json(to_json(system, c, eq, points))
+        extra = {"combinations": combos} if combos else {}
+        print_json({**to_json(system, c, eq, points), **extra})
         return
     from ..bearings.averaging import LINEARISATION
     from ..flexible.modes_cli import critical_line, mode_line
@@ -174,6 +187,8 @@ def modes_cmd(
             print(critical_line(x))
     else:
         print("no critical speed in the speed range")
+    for line in crossing_text(combos):
+        print(line)
     for f in (plot, shapes):
         if f:
             print(f"figure: {f}")

@@ -84,15 +84,19 @@ def to_json(system, lin, c) -> dict:
 
 def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_out=False,
                    count: int = 6, cycle_points: int | None = None,
-                   stability: bool = False, dofs: str | None = None) -> None:
-    """Print (or ``--json``) the modes and critical speeds; write the figures asked for.
+                   stability: bool = False, dofs: str | None = None,
+                   combinations: str | None = None) -> None:
+    """Print (or ``--json``) the modes and critical speeds; write the figures asked for;
+    ``combinations``: the ``--combinations`` lines (docs/supports.md).
     ``stability``: the log decrement of the lowest ``STABILITY_MODES`` modes over the speeds
     instead (``--plot``: its figure)."""
+    from ..analysis.combinations import combinations_of, crossing_text
     from ..bearings.averaging import LINEARISATION
     from ..cases.builtins import case_name
     from ..cli.common import print_json
 
     system, lin, c = flexible_modes_data(case, speeds, sets, cycle_points, dofs)
+    combos = combinations_of(c, combinations)
     if stability:
         from ..analysis.stability import stability as follow
         from ..analysis.stability import stability_lines
@@ -123,14 +127,14 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
 
         if plot:
             top = 1.15 * max((m.frequency for m in c.modes[-1][:count]), default=1.0)
-            ax = plot_campbell(c, max_frequency=top,
+            ax = plot_campbell(c, max_frequency=top, combinations=combos,
                                title=f"Campbell diagram: {case_name(case)}")
             save_figure(ax.figure, plot)
             plt.close(ax.figure)
         if shapes:
             mode_shapes_figure(system, c.modes[0][:count], shapes)
     if json_out:
-        print_json(to_json(system, lin, c))
+        print_json({**to_json(system, lin, c), **({"combinations": combos} if combos else {})})
         return
     nodes = system.rotor.nodes
     from ..numfmt import plural
@@ -150,6 +154,8 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
             print(critical_line(x))
     else:
         print("no critical speed in the speed range")
+    for line in crossing_text(combos):
+        print(line)
     for f in (plot, shapes):
         if f:
             print(f"figure: {f}")

@@ -13,11 +13,14 @@ _WHIRL_STYLE = {"forward": ("tab:blue", "^"), "backward": ("tab:red", "v"),
 _WHIRL_LABEL = {"none": "no whirl (at rest)"}
 
 
-def plot_campbell(c, ax=None, max_frequency: float | None = None, title: str | None = None):
+def plot_campbell(c, ax=None, max_frequency: float | None = None, title: str | None = None,
+                  combinations=()):
     """Natural frequencies (Hz) against shaft speed (rpm), by whirl direction,
     each mode a line of its own (followed along speed by its shape, ``c.tracks``),
     with the excitation lines (1x, fb, 2fb of each rolling support) and their
-    crossings (the critical speeds) circled; the legend beside the axes.
+    crossings (the critical speeds) circled; the combination lines asked for
+    (:func:`rebdyn.analysis.combinations.combination_lines`) dash-dotted, their crossings
+    with the excitation lines as diamonds; the legend beside the axes.
 
     Parameters
     ----------
@@ -52,6 +55,15 @@ def plot_campbell(c, ax=None, max_frequency: float | None = None, title: str | N
         ax.scatter([x["speed"] * 30 / math.pi for x in c.critical_speeds],
                    [x["frequency"] for x in c.critical_speeds], s=60, facecolors="none",
                    edgecolors="k", label="critical speeds", zorder=3)
+    for j, cb in enumerate(combinations):
+        colour = f"C{(j + 2 + len(c.lines)) % 10}"
+        ax.plot(rpm, cb["frequency"], ls="-.", lw=1.3, color=colour, label=cb["name"],
+                zorder=1)
+        if cb["crossings"]:
+            ax.scatter([x["speed"] * 30 / math.pi for x in cb["crossings"]],
+                       [x["frequency"] for x in cb["crossings"]], s=55, marker="D",
+                       facecolors="none", edgecolors=colour, linewidths=1.4, zorder=3,
+                       label=f"{cb['name']} crossings")
     ax.set_xlim(rpm[0], rpm[-1])
     ax.set_ylim(0.0, top)
     ax.set_xlabel("shaft speed (rpm)")
