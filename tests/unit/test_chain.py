@@ -210,3 +210,29 @@ def test_defective_support_damps_as_its_healthy_bearing():
     k_bad = cycle_averaged_stiffness(_system(bad))[0]
     k_ok = cycle_averaged_stiffness(_system(healthy))[0]
     np.testing.assert_allclose(k_bad, k_ok, rtol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["6205-healthy", "nu205-healthy"])
+def test_healthy_cases_carry_the_machines_unbalance(name):
+    """The healthy cases' rotor whirls at 1x with its G6.3 unbalance (docs/diagnostics.md,
+    "Built-in fault cases"): the 1x component of ux and uy in the run (least squares at fr
+    over whole revolutions) against the linearised unbalance response of ``rebdyn
+    response`` at 1797 rpm, which linearises the bearing about the same static state
+    (within 5 %, measured 2.4 % in ux and 0.1 % in uy: the linearisation holds the cycle-
+    averaged tangent, the run the bearing itself). The element pass's varying compliance
+    moves ux by ~1 um at fb and 2 fb: fitted beside 1x, or it leaks ~10 nm into it."""
+    from rebdyn.analysis.response import steady_response
+    from rebdyn.cli.response_cmd import response_model
+
+    ds = _run_case(name, duration="0.35 s")
+    t = ds.time.values
+    keep = t >= t[-1] - 9 * 2 * math.pi / W1797  # nine whole revolutions
+    wb = float(ds.pass_order.values[0]) * W1797  # the element pass, rad/s
+    A = np.column_stack([f(w * t[keep]) for w in (W1797, wb, 2 * wb) for f in (np.cos, np.sin)]
+                        + [np.ones(keep.sum())])
+    model, _ = response_model(name)
+    ref = steady_response(model, [W1797], ["com"]).X["com"][0]
+    for k, dof in enumerate(("ux", "uy")):
+        c, s = np.linalg.lstsq(A, ds.u.sel(dof=dof).values[keep], rcond=None)[0][:2]
+        assert math.hypot(c, s) == pytest.approx(abs(ref[k]), rel=0.05), dof
+        assert abs(ref[k]) > 1e-8  # tens of nm: there is an unbalance to see
