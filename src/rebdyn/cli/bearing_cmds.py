@@ -89,7 +89,8 @@ def bearing_cmd(
     contact_angle: str = typer.Option(
         None, "--contact-angle", help="With --frequencies: the contact angle, e.g. '0 deg' (a "
         "bare number: degrees; default: the catalogue convention, 0 for deep-groove and "
-        "roller bearings, the nominal angle for angular-contact)."),
+        "roller bearings, the nominal angle for angular-contact; with --fy, --fz ...: the "
+        "loaded angle under that load)."),
     ross: str = typer.Option(None, "--ross", help="Write the bearing linearised under the load "
                              "as a ROSS BearingElement TOML (node 0; docs/flexible.md)."),
     stiffness_curve: bool = typer.Option(
@@ -109,10 +110,8 @@ def bearing_cmd(
     if frequencies:
         from .diagnose_cmd import print_frequencies
 
-        print_frequencies(spec, speed, clearance, json_out, quiet,
-                          {"--fx": fx, "--fy": fy, "--fz": fz, "--mx": mx, "--my": my,
-                           "--cage-angle": cage_angle, "--plot": plot},
-                          contact_angle)
+        print_frequencies(spec, speed, clearance, json_out, quiet, {"--plot": plot},
+                          contact_angle, loads=(fx, fy, fz, mx, my), cage_angle=cage_angle)
         return
     from .stiffness_curve_cmd import is_range
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import typer
 
 from ..errors import InputError
@@ -29,8 +30,11 @@ def contact_angle_of(geom, text: str | None, default=None) -> tuple[float, str]:
 
 
 def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_out: bool,
-                      quiet: bool, others: dict, contact_angle: str | None = None) -> None:
-    """``rebdyn bearing SPEC --frequencies --speed S``: Eqs. D1-D4 as a table or JSON."""
+                      quiet: bool, others: dict, contact_angle: str | None = None,
+                      loads=(None,) * 5, cage_angle: str | None = None) -> None:
+    """``rebdyn bearing SPEC --frequencies --speed S``: Eqs. D1-D4 as a table or JSON; with
+    loads (``--fx ... --my``) at the bearing's loaded contact angle under them
+    (:func:`rebdyn.bearings.loaded_angle.loaded_contact_angle`)."""
     from ..diagnostics import characteristic_frequencies
 
     given = [k for k, v in others.items() if v is not None]
@@ -44,11 +48,25 @@ def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_
     if not omega > 0:
         raise InputError(f"--speed {speed!r} is invalid with --frequencies: it must be > 0")
     b = resolve_bearing(spec, flag_value(clearance, "length", "--clearance"))
-    alpha, why = contact_angle_of(b, contact_angle)
+    loaded = None
+    if any(v is not None for v in loads):
+        if contact_angle is not None:
+            raise InputError(f"--contact-angle {contact_angle!r} is invalid with a load: the "
+                             "load sets the loaded contact angle; give one or the other")
+        loaded = _loaded_angle(b, loads, cage_angle)
+        alpha, why = loaded["angle"], loaded["reason"]
+    elif cage_angle is not None:
+        raise InputError(f"--cage-angle {cage_angle!r} is invalid with --frequencies without a "
+                         "load: it places the elements of the loaded-angle solution")
+    else:
+        alpha, why = contact_angle_of(b, contact_angle)
     f = characteristic_frequencies(b, omega, alpha)
     if json_out:
+        extra = {} if loaded is None else {"loaded_contact_angle": {
+            k: loaded[k] for k in ("angle", "loaded", "min", "max", "load")}}
         print_json({"designation": b.designation, "type": b.type, "speed": omega,
-                    **f.to_dict(), "contact_angle_reason": why, "multiples": f.multiples()})
+                    **f.to_dict(), "contact_angle_reason": why, "multiples": f.multiples(),
+                    **extra})
         return
     if quiet:
         return
@@ -62,6 +80,37 @@ def print_frequencies(spec: str, speed: str | None, clearance: str | None, json_
     for key, label, meaning in _NAMES:
         meaning = meaning.replace("ball", element)
         print(f"{label:<7}{getattr(f, key):>10.4f}{mult[key]:>10.5f}  {meaning}")
+
+
+def _loaded_angle(b, loads, cage_angle) -> dict:
+    """The loaded contact angle under ``loads`` (the flags' texts), on the model at rest."""
+    from ..bearings import build_model, static_analysis
+    from ..bearings.kernels import KIND_BALL
+    from ..bearings.loaded_angle import loaded_contact_angle
+    from .common import cage_angle_flag, load_vector
+
+    W = load_vector(*loads)
+    model = build_model(b)
+    load_dir = math.atan2(W[1], W[0]) if (W[0] or W[1]) else math.pi / 2
+    phi = cage_angle_flag(cage_angle, math.degrees(load_dir))
+    res = static_analysis(model, W, phi)
+    out = {"load": W.tolist()}
+    if model.kind != KIND_BALL:
+        out.update(angle=0.0, loaded=int(np.count_nonzero(res.element_loads > 0)), min=0.0,
+                   max=0.0, reason="loaded: 0, a roller bearing's contacts are radial "
+                   "whatever the load")
+        return out
+    a, n, lo, hi = loaded_contact_angle(model, res.displacement, phi)
+    if n == 0:
+        raise InputError("the load carries no ball at the static equilibrium: no loaded "
+                         "contact angle (give a larger load)")
+    spread = (f"all at {math.degrees(a):.4g} deg" if hi - lo < 1e-9 else
+              f"from {math.degrees(lo):.4g} to {math.degrees(hi):.4g} deg")
+    out.update(angle=a, loaded=n, min=lo, max=hi,
+               reason=f"loaded: the load-weighted mean over the {n} of {model.elements} balls "
+               f"carrying the load at its static equilibrium ({spread}; free angle "
+               f"{math.degrees(getattr(b, 'contact_angle', 0.0)):.4g} deg)")
+    return out
 
 
 def diagnose_cmd(
