@@ -24,7 +24,7 @@ from .system import Speed
 
 __all__ = ["SweepContext", "sweep_point", "point_context", "point_system", "system_at_speed",
            "constant_speed",
-           "point_summary", "failed_summary", "WATERFALL_F"]
+           "point_summary", "response_summary", "failed_summary", "WATERFALL_F"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -146,6 +146,16 @@ def point_summary(system, omega: float, ds) -> dict:
     ``system`` at ``omega`` rad/s): peak-to-peak, mean and rms of uy, the
     once-per-revolution section, the waterfall spectrum and the class."""
     fs, fb = _frequencies(system, omega)
+    return response_summary(ds, omega, fs, fb, _unbalanced(system))
+
+
+def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool) -> dict:
+    """:func:`point_summary` of any response ``ds`` holding ``u(time, dof)`` and
+    ``v(time, dof)`` with ux, uy first (a single-bearing run, or the view of a
+    station of a ``[[supports]]`` or flexible run, :mod:`rebdyn.sweep_kinds`):
+    ``fs``, ``fb`` (Hz) the shaft and element-pass frequencies; ``unbalanced``:
+    the rotor carries an unbalance (else the section is once per element pass,
+    ``1/fb``, when ``fb`` is finite and > 0)."""
     u = ds["u"].values
     y = u[:, 1]
     x = u[:, 0]
@@ -156,13 +166,14 @@ def point_summary(system, omega: float, ds) -> dict:
         "pp_uy": float(y.max() - y.min()),
         "pp_ux": float(x.max() - x.min()),
         "mean_uy": float(y.mean()),
+        "mean_ux": float(x.mean()),
         "rms_uy": float(np.sqrt(np.mean((y - y.mean()) ** 2))),
         # once-per-revolution Poincaré values of uy, for bifurcation diagrams
         "poincare_uy": _per_rev(ds, fs),
         "error": "",
     }
     summary["spectrum_uy"], summary["kind"] = _spectrum_and_kind(
-        ds, y, fs, summary, None if _unbalanced(system) else fb)
+        ds, y, fs, summary, None if unbalanced or not math.isfinite(fb) else fb)
     return summary
 
 

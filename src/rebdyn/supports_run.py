@@ -41,7 +41,8 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
                        force: str = "restoring", method: str = "rk4", rtol: float = 1e-8,
                        atol: float | None = None, x0=None, kbar=None,
                        sampling_rate: float | None = None, snr: float | None = None,
-                       noise_seed: int = 0, noise: float | None = None):
+                       noise_seed: int = 0, noise: float | None = None,
+                       final_state: bool = False):
     """Integrate the supported rotor over ``[0, duration]`` s with the core's
     compiled loops: ``rk4`` (fixed step, ``steps_per_revolution`` per revolution
     at the highest speed of the law; saves every ``decimate``-th step),
@@ -59,6 +60,10 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
     (the saved rate becomes an integer multiple of it by shortening the step),
     with white noise at ``snr`` dB or of rms ``noise`` m/s^2 (seed ``noise_seed``) when
     given; the attribute ``snr_db`` holds the SNR per support and direction.
+
+    ``final_state`` (rk4 with ``decimate = 1`` only): return ``(ds, x)``, ``x`` the
+    whole state at ``duration`` (rotor, housings; displacements then velocities), the
+    ``x0`` a continuation's next point starts from (:mod:`rebdyn.sweep_kinds`).
     """
     import xarray as xr
 
@@ -70,6 +75,9 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
     wmax = max(abs(speed[0]), abs(speed[1]))
     if wmax <= 0:
         raise InputError("speed.shaft = 0 is invalid for a run: give a shaft speed > 0")
+    if final_state and (method != "rk4" or decimate != 1 or sampling_rate is not None):
+        raise InputError("final_state needs method = 'rk4', decimate = 1 and no sampling_rate "
+                         "(the last saved state is then the state at the end)")
     par = sr.pack_dynamics(system, speed=speed, unbalance=unbalance, force=force, kbar=kbar)
     n = int(par[1][sr.SI_N])
     S = len(system.supports)
@@ -191,6 +199,8 @@ def simulate_supported(system: SupportedRotor, duration: float, *, speed=(0.0, 0
     ds["pass_order"] = ("support", np.array([s.pass_order for s in system.supports]),
                         {"units": "1", "long_name": "element-pass frequency over shaft "
                          "frequency (0: no cage dependence)"})
+    if final_state:
+        return ds, out_x[-1].copy()
     return ds
 
 

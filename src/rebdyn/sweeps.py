@@ -74,6 +74,10 @@ class SweepPoint:
     def __call__(self, omega: float, state):
         return sweep_point(self.context, omega, state)
 
+    def not_run(self, omega: float) -> dict:
+        """The summary of a point an interrupted sweep did not reach."""
+        return _not_run(omega, self.ctx)
+
 
 def sweep_speeds(spec, key: str = "--speeds", bare: str = "rad/s") -> np.ndarray:
     """Speeds in rad/s, ascending, from ``"START:STOP:COUNT"`` (rpm), a comma
@@ -147,14 +151,17 @@ def speed_sweep(
     progress=None,
     parallel: bool = False,
     workers: int | None = None,
+    at: str | None = None,
 ) -> xr.Dataset:
     """Continuation sweep of a case over shaft speed.
 
     Parameters
     ----------
-    case_or_plan : str, Path, Case or RunPlan
-        A built-in case name, a TOML case file, a validated case or a resolved
-        plan. Its ``[sweep]`` table gives the defaults (``rebdyn case show``).
+    case_or_plan : str, Path, Case, RunPlan or SweepTarget
+        A built-in case name or a TOML case file of any kind (single-bearing,
+        ``[[supports]]``, flexible), a validated single-bearing case or a resolved
+        plan, or a :class:`rebdyn.sweep_kinds.SweepTarget`. Its ``[sweep]`` table
+        gives the defaults (``rebdyn case show``).
     speeds : str or sequence, optional
         ``"START:STOP:COUNT"`` in rpm, a comma list (bare numbers rpm) or
         values in rad/s; default ``sweep.speeds``.
@@ -167,30 +174,46 @@ def speed_sweep(
         (sequential runs only).
     parallel : bool
         Run the two branches of ``"both"`` in parallel processes (no progress).
+    at : str, optional
+        The response station of a ``[[supports]]`` case (a support's name, default
+        the first, or ``rotor``) or a flexible one (a node: a support or ``diskN``,
+        default the first disk); a single-bearing case has ``rotor`` only.
 
     Returns
     -------
     xarray.Dataset
         Dims ``(direction, speed)``: ``pp_uy``, ``pp_ux``, ``mean_uy``,
-        ``rms_uy`` (m), ``failed``, ``kind``, ``error``, ``spectrum_uy``
-        (+ ``frequency``, Hz), ``poincare_uy`` (+ ``section``, m, NaN-padded);
-        ``fs``, ``fb`` (speed, Hz); the resolved case in ``attrs["case_toml"]``
-        and the jumps (``analysis.find_jumps`` on p-p uy) in ``attrs["jumps"]``
-        (JSON).
+        ``rms_uy`` (m, at the response station), ``failed``, ``kind``, ``error``,
+        ``spectrum_uy`` (+ ``frequency``, Hz), ``poincare_uy`` (+ ``section``, m,
+        NaN-padded); ``station_pp_ux``, ``station_pp_uy``, ``station_mean_ux``,
+        ``station_mean_uy`` (+ ``station``); ``fs``, ``fb`` (speed, Hz; ``fb`` at the
+        response station, ``attrs["fb_of"]``) and with supports ``fb_support``
+        (speed, support); the resolved case in ``attrs["case_toml"]`` and the jumps
+        (``analysis.find_jumps`` on p-p uy) in ``attrs["jumps"]`` (JSON).
     """
     from .analysis.sweep import run_branch, run_branches
-    from .cases import case_to_toml
-    from .cases.schema import SweepSection
+    from .sweep_kinds import SweepTarget, sweep_target
 
-    plan, case, base = _plan_of(case_or_plan, overrides)
-    sw = case.sweep if case.sweep is not None else SweepSection()
+    target = case_or_plan if isinstance(case_or_plan, SweepTarget) else None
+    if target is None and isinstance(case_or_plan, str | Path):
+        target = sweep_target(str(case_or_plan), overrides, at)
+    elif target is not None and (overrides or at is not None):
+        raise InputError("overrides and at need a case name or file: a SweepTarget has them")
+    if target is None:
+        if at not in (None, "rotor"):
+            raise InputError(f"at = {at!r} is invalid: a single-bearing case's sweep holds the "
+                             "rotor at its bearing only (rotor)")
+        point, sw, system, attrs, toml, base = _single(case_or_plan, overrides)
+    else:
+        point, sw, system, base = target.point, target.sweep, None, target.base
+        attrs = {**target.attrs, "case_name": target.name, "response_station": point.at,
+                 "fb_of": point.fb_of(), "point_duration": float(point.duration),
+                 "point_transient": float(point.transient)}
+        toml = target.case_toml
     direction = _check_direction(sw.direction if direction is None else direction,
                                  "direction" if direction is not None else "sweep.direction")
     omegas = (sweep_speeds(sw.speeds, "sweep.speeds", bare="rpm") if speeds is None
               else sweep_speeds(speeds, "speeds"))
-    ctx = SweepContext(plan.system, case.integrator.steps_per_revolution, sw.si("duration"),
-                       sw.si("transient"), sw.revolutions_min, bool(case.bearing.centrifugal))
-    point = SweepPoint(ctx, sw.revolutions_min)
     dirs = ["up", "down"] if direction == "both" else [direction]
     t0 = time.perf_counter()
     done: dict = {d: [] for d in dirs}
@@ -211,19 +234,13 @@ def speed_sweep(
         # keep what is finished (points run in this process; parallel branches
         # report only when whole)
         interrupted = True
-        branches = _partial_branches(omegas, dirs, done, ctx)
+        branches = _partial_branches(omegas, dirs, done, point)
     seconds = time.perf_counter() - t0
-    ds = branches_to_dataset(branches, plan.system)
-    ds.attrs.update({
-        "sweep_seconds": seconds,
-        "steps_per_rev": int(ctx.steps_per_rev),
-        "point_duration": float(ctx.duration),
-        "point_transient": float(ctx.transient),
-        "revolutions_min": int(sw.revolutions_min),
-        "integrator": "rk4",
-        "case_name": case.case.name,
-        "case_toml": _case_toml_with_sweep(case_to_toml(case), speeds, omegas, direction),
-    })
+    ds = branches_to_dataset(branches, system)
+    ds.attrs["sweep_seconds"] = seconds
+    ds.attrs.update(attrs)
+    ds.attrs["revolutions_min"] = int(sw.revolutions_min)
+    ds.attrs["case_toml"] = _case_toml_with_sweep(toml, speeds, omegas, direction)
     if base is not None:
         ds.attrs["case_base"] = str(base)
     ds.attrs["jumps"] = json.dumps([dataclasses.asdict(j) for j in sweep_jumps(ds)])
@@ -232,6 +249,22 @@ def speed_sweep(
         n_done = sum(len(v) for v in done.values())
         raise SweepInterrupted(ds, n_done, len(omegas) * len(dirs))
     return ds
+
+
+def _single(case_or_plan, overrides):
+    """``(point, sweep table, system, attrs, case TOML, base)`` of a single-bearing case."""
+    from .cases import case_to_toml
+    from .cases.schema import SweepSection
+
+    plan, case, base = _plan_of(case_or_plan, overrides)
+    sw = case.sweep if case.sweep is not None else SweepSection()
+    ctx = SweepContext(plan.system, case.integrator.steps_per_revolution, sw.si("duration"),
+                       sw.si("transient"), sw.revolutions_min, bool(case.bearing.centrifugal))
+    attrs = {"steps_per_rev": int(ctx.steps_per_rev), "point_duration": float(ctx.duration),
+             "point_transient": float(ctx.transient), "integrator": "rk4",
+             "case_name": case.case.name, "response_station": "rotor", "fb_of": "the bearing"}
+    return (SweepPoint(ctx, sw.revolutions_min), sw, plan.system, attrs, case_to_toml(case),
+            base)
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -254,7 +287,7 @@ def _not_run(omega: float, ctx) -> dict:
             "kind": "not run", "error": ""}
 
 
-def _partial_branches(omegas, dirs, done, ctx):
+def _partial_branches(omegas, dirs, done, point):
     """Branches over all speeds from the points finished so far."""
     from .analysis.sweep import Branch
 
@@ -262,7 +295,8 @@ def _partial_branches(omegas, dirs, done, ctx):
     for d in dirs:
         got = {float(v): s for v, s in done[d]}
         vals = np.asarray(omegas, dtype=float)
-        out.append(Branch(vals, [got.get(float(w), _not_run(float(w), ctx)) for w in vals], d, d))
+        out.append(Branch(vals, [got.get(float(w), point.not_run(float(w))) for w in vals],
+                          d, d))
     return out
 
 
@@ -323,6 +357,7 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
     fb = np.array([by_speed[float(w)]["fb"] for w in omegas])
     failed = errors != ""
     dd = ("direction", "speed")
+    names, stations = _station_values(branches, omegas)
 
     def var(a, units, long_name, dims=dd):
         attrs = {"long_name": long_name}
@@ -358,6 +393,18 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
         },
         attrs={"rebdyn_result": "speed-sweep"},
     )
+    ds = ds.assign_coords(station=("station", names, {"long_name": "response station"}))
+    for k, text in (("pp_ux", "peak-to-peak x"), ("pp_uy", "peak-to-peak y"),
+                    ("mean_ux", "mean x"), ("mean_uy", "mean y")):
+        ds[f"station_{k}"] = (("direction", "speed", "station"), stations[k],
+                              {"units": "m", "long_name": f"{text} at each station over the "
+                               "saved window"})
+    if "fb_support" in s0[0]:
+        ds["fb_support"] = (("speed", "support"),
+                            np.array([by_speed[float(w)]["fb_support"] for w in omegas]),
+                            {"units": "Hz", "long_name": "roller-pass frequency (Z fc) of "
+                             "each support (NaN: a linear support)"})
+        ds = ds.assign_coords(support=("support", list(s0[0]["supports"])))
     if system is not None:
         from .results import netcdf_attrs
 
@@ -367,6 +414,23 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
 
     ds.attrs["rebdyn_version"] = __version__
     return ds
+
+
+def _station_values(branches, omegas):
+    """The station names and ``{key: (direction, speed, station)}`` of the branches: a
+    summary's ``station`` table, or (a single-bearing point) the rotor at its bearing."""
+    from .sweep_kinds import STATION_KEYS
+
+    first = branches[0].summaries[0].get("station")
+    names = list(first["names"]) if first else ["rotor"]
+    out = {k: np.full((len(branches), omegas.size, len(names)), np.nan) for k in STATION_KEYS}
+    for i, b in enumerate(branches):
+        for j, q in enumerate(np.argsort(b.values)):
+            s = b.summaries[q]
+            st = s.get("station")
+            for k in STATION_KEYS:
+                out[k][i, j] = st[k] if st else s.get(k, np.nan)
+    return names, out
 
 
 def is_sweep(ds: xr.Dataset) -> bool:
@@ -419,6 +483,16 @@ def sweep_summary(ds: xr.Dataset) -> dict:
             "failed": int(b["failed"].values.sum()),
             "errors": sorted({str(e) for e in b["error"].values if str(e)}),
         }
+        if "station_pp_uy" in ds:
+            out["branches"][str(d)]["stations"] = {
+                str(name): {k: b[f"station_{k}"].sel(station=name).values
+                            for k in ("pp_ux", "pp_uy", "mean_ux", "mean_uy")}
+                for name in ds["station"].values}
+    if "response_station" in ds.attrs:
+        out["response_station"] = str(ds.attrs["response_station"])
+    if "fb_support" in ds:
+        out["fb_support"] = {str(n): ds["fb_support"].sel(support=n).values
+                             for n in ds["support"].values}
     if {"up", "down"} <= {str(d) for d in ds["direction"].values}:
         up = ds["pp_uy"].sel(direction="up").values
         down = ds["pp_uy"].sel(direction="down").values

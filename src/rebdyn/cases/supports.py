@@ -21,6 +21,7 @@ from pydantic import Field, ValidationError, model_validator
 from ..errors import InputError
 from ..units import shown
 from .fields import Bool, Int, Name, Q, Real, Strict, si, table_error, unique
+from .schema import SweepSection
 
 __all__ = ["SupportsCase", "is_supports_mapping", "read_supports_case", "build_supported_rotor",
            "supported_rotor_from_case", "parse_modes_speeds", "supports_builtin_names",
@@ -233,6 +234,9 @@ class SupportsCase(Strict):
     integrator: IntegratorTable = IntegratorTable()
     run: RunTable = RunTable()
     measurement: MeasurementTable | None = None
+    #: ``rebdyn sweep``'s settings (duration, transient, revolutions_min, speeds,
+    #: direction), the single-bearing case's table and defaults (docs/cli.md)
+    sweep: SweepSection | None = None
     #: a labelled signal-set study (``rebdyn.study.signals``, docs/studies.md)
     study: dict[str, Any] | None = None
 

@@ -52,6 +52,11 @@ def sweep_cmd(
         None, help="Processes for the up and down branches when no table is printed "
         "(--quiet/--json); 1 runs them one after the other."
     ),
+    at: str = typer.Option(
+        None, "--at", help="The response station of a [[supports]] case: a support's name "
+        "(its bearing displacement; default the first support) or 'rotor' (the centre of "
+        "mass); of a flexible case: a node (a support's name or diskN; default the first "
+        "disk)."),
     csv: str = typer.Option(None, help="Also write the sweep table as CSV."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON summary object in SI."),
     quiet: bool = typer.Option(False, "--quiet", help="Print nothing but errors (and --json)."),
@@ -61,7 +66,9 @@ def sweep_cmd(
     Each point starts from the previous point's final state; the points are
     printed as they finish, and one NetCDF store with dims (direction, speed)
     is written. Per point: the duration and transient of the case's sweep
-    table (--set sweep.duration=...), RK4 at the case's steps per revolution.
+    table (--set sweep.duration=...), RK4 at the case's steps per revolution (a
+    flexible case: its run.method and run.dt). Any case kind: single-bearing,
+    [[supports]] (p-p uy at a support, --at) and flexible (at a node, --at).
 
     Example: rebdyn sweep wang-zhu-2019 --speeds 8000:50000:50 --direction both --out sweep.nc
     """
@@ -86,18 +93,29 @@ def sweep_cmd(
 
     dt_s = dt_seconds(dt, steps_per_rev)
     extra = _overrides(fx, fy, eccentricity, model, reading, steps_per_rev, sets)
-    from ..cases import read_case, resolve
     from ..cases.schema import SweepSection
 
-    c, base = read_case(case, extra)
-    sw = c.sweep if c.sweep is not None else SweepSection()
+    target = _other_kind(case, extra, at, dt, steps_per_rev,
+                         {"--eccentricity": eccentricity, "--reading": reading, "--model": model,
+                          "--fx": fx, "--fy": fy})
+    if target is not None:
+        sw, base, plan = target.sweep, target.base, target
+    else:
+        from ..cases import read_case, resolve
+
+        if at not in (None, "rotor"):
+            raise InputError(f"--at {at!r} is invalid: a single-bearing case's sweep holds the "
+                             "rotor at its bearing only (rotor)")
+        c, base = read_case(case, extra)
+        sw = c.sweep if c.sweep is not None else SweepSection()
     omegas = (sweep_speeds(speeds, "--speeds") if speeds is not None
               else sweep_speeds(sw.speeds, "sweep.speeds", bare="rpm"))
-    if dt_s is not None:
-        w = float(omegas.max())
-        c.integrator.steps_per_revolution = steps_for_dt(
-            dt_s, w, "rk4", dt, f"the sweep's highest speed, {w * 30 / math.pi:.6g} rpm,")
-    plan = resolve(c, base)
+    if target is None:
+        if dt_s is not None:
+            w = float(omegas.max())
+            c.integrator.steps_per_revolution = steps_for_dt(
+                dt_s, w, "rk4", dt, f"the sweep's highest speed, {w * 30 / math.pi:.6g} rpm,")
+        plan = resolve(c, base)
     n_dirs = 2 if (direction or sw.direction) == "both" else 1
     n_speeds = len(omegas)
     table = not (quiet or json_out)
@@ -158,6 +176,30 @@ def sweep_cmd(
     _print_summary(ds, summary, out, csv)
 
 
+def _other_kind(case, extra, at, dt, steps_per_rev, single_flags):
+    """The :class:`~rebdyn.sweep_kinds.SweepTarget` of a ``[[supports]]`` or flexible case
+    (None for a single-bearing one); the flags of a single bearing refused in one line."""
+    from ..cases.supports import read_supports_case
+    from ..flexible.case import is_flexible_case
+    from ..sweep_kinds import sweep_target
+
+    flexible = is_flexible_case(case)
+    if not flexible and read_supports_case(case, None) is None:
+        return None
+    kind = "a flexible case" if flexible else "[[supports]]"
+    refused = ("--eccentricity", "--reading") + (("--model", "--fx", "--fy") if flexible else ())
+    for flag in refused:
+        if single_flags[flag] is not None:
+            raise InputError(f"{flag} {single_flags[flag]!r} is invalid with {kind}: it sets a "
+                             "single-bearing case's key; give the case's own keys with --set "
+                             "(docs/supports.md, docs/flexible.md)")
+    if dt is not None:
+        raise InputError(f"--dt {dt!r} is invalid with {kind}: "
+                         + ("give --set run.dt='5 us'" if flexible else "give --steps-per-rev"))
+    keep = [o for o in extra if not (flexible and o.startswith("integrator."))]
+    return sweep_target(case, keep, at, steps_per_rev if flexible else None)
+
+
 def _quote(v) -> str:  # a string as TOML
     return '"' + str(v).replace('"', '\\"') + '"'
 
@@ -195,6 +237,9 @@ def _print_summary(ds, s, out, csv) -> None:
     rpm = ds["speed_rpm"].values
     n_failed = int(ds["failed"].values.sum())
     n = ds.sizes["speed"]
+    if ds.attrs.get("response_station", "rotor") != "rotor" or "support" in ds.coords:
+        print(f"response station: {ds.attrs['response_station']} (p-p and mean at every "
+              f"station: {', '.join(str(v) for v in ds['station'].values)})")
     print(f"{n} speed{'' if n == 1 else 's'}, {rpm[0]:.0f} to {rpm[-1]:.0f} rpm, "
           f"{', '.join(str(d) for d in ds['direction'].values)}; "
           f"{n_failed} failed point(s); {s['seconds']:.3g} s")

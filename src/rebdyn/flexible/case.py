@@ -35,6 +35,7 @@ import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
 from ..cases.fields import Bool, Int, Q, Real, Strict, si, table_error, unique
+from ..cases.schema import SweepSection
 from ..cases.supports import ANGLE_MAX, ModesTable, SupportFields
 from ..errors import InputError
 
@@ -142,6 +143,8 @@ class FlexibleCase(Strict):
     damping: DampingTable = DampingTable()
     run: RunTable = RunTable()
     modes: ModesTable = ModesTable()
+    #: ``rebdyn sweep``'s settings, the single-bearing case's table and defaults
+    sweep: SweepSection | None = None
 
     @model_validator(mode="after")
     def _distinct(self):

@@ -107,14 +107,18 @@ def step_plan(system: FlexibleSystem, t_end: float, *, speed: float,
 
 def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: float | None = None,
              method: str = "rk4", dt: float | None = None, every: int = 1,
-             tol: float = 1e-10, max_iter: int = 30, start: str = "equilibrium") -> xr.Dataset:
+             tol: float = 1e-10, max_iter: int = 30, start: str = "equilibrium",
+             initial=None, final_state: bool = False) -> xr.Dataset:
     """Integrate Eq. F3 over ``[0, t_end]`` s; ``speed`` (and ``speed_end`` for a run-up) in
     rad/s. Returns a Dataset with ``x``, ``y`` (time, node) at the named nodes (supports,
     disks, probes), ``bearing_fx``, ``bearing_fy`` (time, support: rolling supports, the
     force on the bearing; the shaft feels minus it), ``speed`` (time) and the reduced
     state ``p`` (time, coordinate).
     ``start``: ``"equilibrium"`` (the static equilibrium, at rest) or ``"zero"`` (``p = 0``,
-    at rest: the start of ROSS's own integrator, for comparisons)."""
+    at rest: the start of ROSS's own integrator, for comparisons).
+    ``initial``: ``(p, v)``, the reduced state and velocity to start from instead (a
+    continuation's previous point, :mod:`rebdyn.sweep_kinds`); ``final_state``: return
+    ``(ds, (p, v))`` with the state at ``t_end``."""
     if not isinstance(system, FlexibleSystem):
         raise InputError(f"system of type {type(system).__name__} is invalid: give a "
                          "FlexibleSystem")
@@ -137,12 +141,17 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
     if start == "zero":
         p0 = np.zeros_like(p0)
     n = system.M.shape[0]
+    v0 = np.zeros(n)
+    if initial is not None:
+        p0, v0 = (np.array(a, dtype=float) for a in initial)
+        if p0.shape != (n,) or v0.shape != (n,):
+            raise InputError(f"initial = (p, v) of shapes {p0.shape}, {v0.shape} is invalid: "
+                             f"this system has {n} reduced coordinates")
     pk, rol = system.packed()
     Bu, amt, ang = system.unbalance_arrays()
     P = np.zeros((nout, n))
     V = np.zeros((nout, n))
     WR = np.zeros((nout, len(rol), 2))
-    v0 = np.zeros(n)
     if method == "rk4":
         rc = rk4_run(p0, v0, np.linalg.inv(system.M), system.K_lin, system.C, system.G,
                      system.F_static, Bu, amt, ang, float(speed), wdot, dt, nsteps, every,
@@ -189,4 +198,6 @@ def simulate(system: FlexibleSystem, t_end: float, *, speed: float, speed_end: f
         ds["housing_x"].attrs["units"] = ds["housing_y"].attrs["units"] = "m"
     if not np.all(np.isfinite(P)):
         raise ComputationError("the flexible rotor's integration gave non-finite values")
+    if final_state:  # nsteps is a whole number of output intervals: the last row is t_end
+        return ds, (P[-1].copy(), V[-1].copy())
     return ds

@@ -367,7 +367,7 @@ def _sweep_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
         fig, axes = plt.subplots(1, len(dirs), figsize=(6.5 * len(dirs), 4.2), squeeze=False)
         ratio = float(ds["fb"].values[0] / ds["fs"].values[0]) if "fs" in ds else None
         orders = {"fs": 1.0, "2fs": 2.0}
-        if ratio:
+        if ratio and math.isfinite(ratio):  # NaN: linear supports only
             orders["fb"] = ratio
         f = ds["frequency"].values
         for ax, d in zip(axes[0], dirs, strict=True):
