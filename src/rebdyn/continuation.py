@@ -149,13 +149,15 @@ def point_summary(system, omega: float, ds) -> dict:
     return response_summary(ds, omega, fs, fb, _unbalanced(system))
 
 
-def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool) -> dict:
+def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool,
+                     orbit_scale: bool = False) -> dict:
     """:func:`point_summary` of any response ``ds`` holding ``u(time, dof)`` and
     ``v(time, dof)`` with ux, uy first (a single-bearing run, or the view of a
     station of a ``[[supports]]`` or flexible run, :mod:`rebdyn.sweep_kinds`):
     ``fs``, ``fb`` (Hz) the shaft and element-pass frequencies; ``unbalanced``:
     the rotor carries an unbalance (else the section is once per element pass,
-    ``1/fb``, when ``fb`` is finite and > 0)."""
+    ``1/fb``, when ``fb`` is finite and > 0); ``orbit_scale``: the section's points
+    scaled by the orbit's peak-to-peak with unbalance too (:func:`_spectrum_and_kind`)."""
     u = ds["u"].values
     y = u[:, 1]
     x = u[:, 0]
@@ -173,7 +175,7 @@ def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool) -
         "error": "",
     }
     summary["spectrum_uy"], summary["kind"] = _spectrum_and_kind(
-        ds, y, fs, summary, None if unbalanced or not math.isfinite(fb) else fb)
+        ds, y, fs, summary, None if unbalanced or not math.isfinite(fb) else fb, orbit_scale)
     return summary
 
 
@@ -187,7 +189,7 @@ def _unbalanced(system) -> bool:
 WATERFALL_F = np.linspace(0.0, 8000.0, 801)
 
 
-def _spectrum_and_kind(ds, y, fs, summary, fb=None):
+def _spectrum_and_kind(ds, y, fs, summary, fb=None, orbit_scale=False):
     """uy amplitude spectrum on the waterfall grid, and the classification of
     the point (rule in analysis.classify).
 
@@ -198,7 +200,10 @@ def _spectrum_and_kind(ds, y, fs, summary, fb=None):
     coordinate scaled by its peak-to-peak over the window: sampled once a
     revolution (fb/fs = 4.3 on the paper's bearing) and scaled by the section's
     own spread, the balanced rotor's period-1 orbits were labelled
-    quasi-periodic."""
+    quasi-periodic. ``orbit_scale`` (the ``[[supports]]`` and flexible sweeps,
+    docs/supports.md "Speed sweeps"): the peak-to-peak scale with unbalance too,
+    where the section's own spread labelled a linear rotor's period-1 response,
+    its transient decayed to 1e-3, quasi-periodic."""
     from .analysis.classify import classify_signal
     from .analysis.spectrum import amplitude_spectrum
 
@@ -212,8 +217,10 @@ def _spectrum_and_kind(ds, y, fs, summary, fb=None):
     u, v = ds["u"].values, ds["v"].values
     scale = None
     period = 1.0 / fs
-    if fb is not None and fb > 0.0:
+    per_pass = fb is not None and fb > 0.0
+    if per_pass:
         period = 1.0 / fb
+    if per_pass or orbit_scale:
         w = np.column_stack([u[:, 0], u[:, 1], v[:, 0], v[:, 1]])
         scale = np.maximum(np.ptp(w, axis=0), 1e-300)
     _, us, vs = poincare_section(t, u, v, period, t0=t[0])

@@ -101,7 +101,8 @@ class _Point:
         from .plotting.results import run_view
 
         view, fs, _, _ = run_view(ds, self.at)
-        s = response_summary(view, omega, fs, self.fb_at(omega), self.unbalanced)
+        s = response_summary(view, omega, fs, self.fb_at(omega), self.unbalanced,
+                             orbit_scale=True)
         s["fb_support"] = self.fb_supports(omega)
         s["supports"] = self.support_names
         s["station"] = _stations(self.stations, self.station_signals(ds))

@@ -115,7 +115,7 @@ OTHER_OPTIONS = {
             "--rtol", "--atol", "--decimate", "--set", "--out", "--csv", "--json", "--quiet"},
     "reproduce": {"--out", "--quick", "--only", "--workers", "--quiet", "--bands", "--seed"},
     "sweep": {"--direction", "--out", "--model", "--reading", "--steps-per-rev", "--set",
-              "--workers", "--csv", "--json", "--quiet"},
+              "--workers", "--at", "--csv", "--json", "--quiet"},
     "plot": {"--kind", "--dof", "--at", "--out", "--quiet"},
     "study": {"--out", "--scheduler", "--workers", "--batch", "--retry-failed",
               "--tls-ca-file", "--tls-cert", "--tls-key", "--set", "--json", "--quiet"},
@@ -355,7 +355,7 @@ SUPPORTS_KEYS = {
     "speed.shaft": "angular_velocity", "speed.end": "angular_velocity",
     "speed.ramp_time": "time", "run.duration": "time", "run.transient": "time",
     "measurement.sampling_rate": "frequency", "measurement.noise": "acceleration",
-    "modes.speeds": "angular_velocity",
+    "modes.speeds": "angular_velocity", "sweep.duration": "time", "sweep.transient": "time",
 }
 FLEXIBLE_KEYS = {
     "rotor.segments[0][0]": "length", "rotor.segments[0][1]": "length",
@@ -368,6 +368,7 @@ FLEXIBLE_KEYS = {
     "run.dt": "time_step", "modes.speeds": "angular_velocity", "damping.alpha": "rate",
     "damping.beta": "time", "loads.points[0].fx": "force", "loads.points[0].fy": "force",
     "loads.points[0].mx": "moment", "loads.points[0].my": "moment",
+    "sweep.duration": "time", "sweep.transient": "time",
 }
 #: keys in tables the schema types as free mappings (their readers name them)
 _MAPPED = {k for k in SUPPORTS_KEYS if ".defects[0]." in k or ".linear." in k}

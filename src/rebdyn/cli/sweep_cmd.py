@@ -17,9 +17,10 @@ HEADER = f"{'dir':<5}{'speed rpm':>10}{'fb Hz':>10}{'p-p uy um':>11}{'mean uy um
 
 def _row(direction: str, s: dict) -> str:
     rpm = s["speed"] * 30.0 / math.pi
+    fb = f"{s['fb']:>10.1f}" if math.isfinite(s["fb"]) else f"{'-':>10}"  # linear supports
     if s.get("error"):
-        return f"{direction:<5}{rpm:>10.0f}{s['fb']:>10.1f}{'-':>11}{'-':>12}  failed: {s['error']}"
-    return (f"{direction:<5}{rpm:>10.0f}{s['fb']:>10.1f}{s['pp_uy'] * 1e6:>11.4g}"
+        return f"{direction:<5}{rpm:>10.0f}{fb}{'-':>11}{'-':>12}  failed: {s['error']}"
+    return (f"{direction:<5}{rpm:>10.0f}{fb}{s['pp_uy'] * 1e6:>11.4g}"
             f"{s['mean_uy'] * 1e6:>12.4g}  {s['kind']}")
 
 

@@ -319,6 +319,17 @@ def _run_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool, at=None)
     return fig
 
 
+def _station_note(ds) -> str:
+    """Where a ``[[supports]]`` or flexible sweep's response is (its response station)."""
+    model = ds.attrs.get("model")
+    at = ds.attrs.get("response_station")
+    if model not in ("supports", "flexible") or at is None:
+        return ""
+    if at == "rotor":
+        return ", at the centre of mass"
+    return f", at support {at}" if model == "supports" else f", at node {at}"
+
+
 def _sweep_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
     import matplotlib.pyplot as plt
 
@@ -339,7 +350,7 @@ def _sweep_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
     if dof not in allowed:
         raise InputError(f"{_opt('dof', cli)} {dof} is invalid for {_opt('kind', cli)} {kind}: "
                          f"a sweep store holds {' and '.join(allowed)} for it")
-    title = (_title(ds) + note).strip()
+    title = (_title(ds) + note + _station_note(ds)).strip()
     if kind == "sweep":
         var = "pp_uy" if dof == "uy" else "pp_ux"
         fig, ax = plt.subplots(figsize=(6.5, 4.0))
@@ -372,7 +383,12 @@ def _sweep_figure(ds, kind: str, dof: str, fmax: float | None, cli: bool):
         f = ds["frequency"].values
         for ax, d in zip(axes[0], dirs, strict=True):
             A = np.nan_to_num(ds["spectrum_uy"].sel(direction=d).values, nan=0.0)
-            plot_waterfall(rpm, f, A, fmax=fmax, ax=ax, orders=orders)
+            top = fmax
+            if top is None and np.any(A > 0):
+                # the highest frequency any point resolves (the store's spectra are 0
+                # above the Nyquist frequency of its saved rate)
+                top = float(f[np.flatnonzero(np.any(A > 0, axis=0))[-1]])
+            plot_waterfall(rpm, f, A, fmax=top, ax=ax, orders=orders)
             ax.set_title(f"{title}, sweep {d}: amplitude of $u_y$", fontsize=9)
             if fmax is not None:
                 ax.set_ylim(0, min(fmax, f[-1]))
