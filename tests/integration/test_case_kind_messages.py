@@ -37,8 +37,7 @@ def test_case_list_and_case_show_name_every_case():
     assert res.returncode == 0 and "[[supports]]" in res.stdout and "[reduction]" in res.stdout
 
 
-@pytest.mark.parametrize("command", [["continue", "--range", "1000:2000"],
-                                     ["sweep", "--out", "s.nc"]])
+@pytest.mark.parametrize("command", [["continue", "--range", "1000:2000"]])
 @pytest.mark.parametrize("case, kind", [("two-bearing-rotor", "[[supports]]"),
                                         ("nu205-healthy", "[[supports]]"),
                                         ("flexible-rotor", "flexible")])
@@ -52,15 +51,23 @@ def test_a_case_of_another_kind_says_which_commands_take_it(command, case, kind,
     assert "required key" not in res.stderr
 
 
-def test_a_supports_file_given_to_sweep(tmp_path, monkeypatch):
+def test_a_supports_file_given_to_continue(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     text = rebdyn_here("case", "show", "two-bearing-rotor").stdout
     (tmp_path / "sup.toml").write_text(text, encoding="utf-8")
-    for args in (["sweep", "sup.toml", "--out", "s.nc"],
-                 ["continue", "sup.toml", "--range", "1000:2000"]):
-        res = rebdyn_here(*args)
-        assert_one_line_error(res, "sup.toml is a [[supports]] case")
-        assert "rebdyn run, modes" in res.stderr
+    res = rebdyn_here("continue", "sup.toml", "--range", "1000:2000")
+    assert_one_line_error(res, "sup.toml is a [[supports]] case")
+    assert "rebdyn run, sweep, modes" in res.stderr
+
+
+@pytest.mark.parametrize("case", ["two-bearing-rotor", "flexible-rotor"])
+def test_sweep_takes_every_kind(case, tmp_path, monkeypatch):
+    """rebdyn sweep reads a [[supports]] and a flexible case (rebdyn.sweep_kinds): a bad
+    key of its [sweep] table is the case schema's one-line refusal, not the case kind's."""
+    monkeypatch.chdir(tmp_path)
+    res = rebdyn_here("sweep", case, "--set", "sweep.bogus=1", "--out", "s.nc")
+    assert_one_line_error(res, f"case '{case}': unknown key 'sweep.bogus'")
+    assert "single-bearing" not in res.stderr
 
 
 def test_an_unknown_case_names_every_builtin():
