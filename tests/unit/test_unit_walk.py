@@ -386,7 +386,8 @@ def _quantity_fields(cls, prefix=""):
     def bare(t):  # Annotated[X, ...] -> X
         return typing.get_args(t)[0] if getattr(t, "__metadata__", None) else t
 
-    out = set()
+    # a single-bearing table ([sweep] in the other layouts) lists its quantities itself
+    out = {f"{prefix}{q}" for q in (getattr(cls, "quantities", None) or {})}
     for name, field in cls.model_fields.items():
         t = field.annotation
         args = {t} if getattr(t, "__origin__", None) is list else set(getattr(t, "__args__", (t,)))
