@@ -129,8 +129,8 @@ def single_bearing_only(data: dict, where: str) -> None:
     read single-bearing cases only (sweep, continue, ...) say so and name the kind."""
     kind = case_kind(data)
     if kind != "single":
-        takes = ("rebdyn run, case check, modes and study" if kind == "supports"
-                 else "rebdyn flexible, run, case check and modes")
+        takes = ("rebdyn run, sweep, case check, modes and study" if kind == "supports"
+                 else "rebdyn flexible, run, sweep, case check and modes")
         raise InputError(f"{where} is a {KIND_TEXT[kind]}: this command takes single-bearing "
                          f"cases ([bearing]) only today; {takes} take this kind")
 
