@@ -24,7 +24,7 @@ from .system import Speed
 
 __all__ = ["SweepContext", "sweep_point", "point_context", "point_system", "system_at_speed",
            "constant_speed",
-           "point_summary", "failed_summary", "WATERFALL_F"]
+           "point_summary", "response_summary", "failed_summary", "WATERFALL_F"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -146,6 +146,18 @@ def point_summary(system, omega: float, ds) -> dict:
     ``system`` at ``omega`` rad/s): peak-to-peak, mean and rms of uy, the
     once-per-revolution section, the waterfall spectrum and the class."""
     fs, fb = _frequencies(system, omega)
+    return response_summary(ds, omega, fs, fb, _unbalanced(system))
+
+
+def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool,
+                     orbit_scale: bool = False) -> dict:
+    """:func:`point_summary` of any response ``ds`` holding ``u(time, dof)`` and
+    ``v(time, dof)`` with ux, uy first (a single-bearing run, or the view of a
+    station of a ``[[supports]]`` or flexible run, :mod:`rebdyn.sweep_kinds`):
+    ``fs``, ``fb`` (Hz) the shaft and element-pass frequencies; ``unbalanced``:
+    the rotor carries an unbalance (else the section is once per element pass,
+    ``1/fb``, when ``fb`` is finite and > 0); ``orbit_scale``: the section's points
+    scaled by the orbit's peak-to-peak with unbalance too (:func:`_spectrum_and_kind`)."""
     u = ds["u"].values
     y = u[:, 1]
     x = u[:, 0]
@@ -156,13 +168,14 @@ def point_summary(system, omega: float, ds) -> dict:
         "pp_uy": float(y.max() - y.min()),
         "pp_ux": float(x.max() - x.min()),
         "mean_uy": float(y.mean()),
+        "mean_ux": float(x.mean()),
         "rms_uy": float(np.sqrt(np.mean((y - y.mean()) ** 2))),
         # once-per-revolution Poincaré values of uy, for bifurcation diagrams
         "poincare_uy": _per_rev(ds, fs),
         "error": "",
     }
     summary["spectrum_uy"], summary["kind"] = _spectrum_and_kind(
-        ds, y, fs, summary, None if _unbalanced(system) else fb)
+        ds, y, fs, summary, None if unbalanced or not math.isfinite(fb) else fb, orbit_scale)
     return summary
 
 
@@ -176,7 +189,7 @@ def _unbalanced(system) -> bool:
 WATERFALL_F = np.linspace(0.0, 8000.0, 801)
 
 
-def _spectrum_and_kind(ds, y, fs, summary, fb=None):
+def _spectrum_and_kind(ds, y, fs, summary, fb=None, orbit_scale=False):
     """uy amplitude spectrum on the waterfall grid, and the classification of
     the point (rule in analysis.classify).
 
@@ -187,7 +200,10 @@ def _spectrum_and_kind(ds, y, fs, summary, fb=None):
     coordinate scaled by its peak-to-peak over the window: sampled once a
     revolution (fb/fs = 4.3 on the paper's bearing) and scaled by the section's
     own spread, the balanced rotor's period-1 orbits were labelled
-    quasi-periodic."""
+    quasi-periodic. ``orbit_scale`` (the ``[[supports]]`` and flexible sweeps,
+    docs/supports.md "Speed sweeps"): the peak-to-peak scale with unbalance too,
+    where the section's own spread labelled a linear rotor's period-1 response,
+    its transient decayed to 1e-3, quasi-periodic."""
     from .analysis.classify import classify_signal
     from .analysis.spectrum import amplitude_spectrum
 
@@ -201,8 +217,10 @@ def _spectrum_and_kind(ds, y, fs, summary, fb=None):
     u, v = ds["u"].values, ds["v"].values
     scale = None
     period = 1.0 / fs
-    if fb is not None and fb > 0.0:
+    per_pass = fb is not None and fb > 0.0
+    if per_pass:
         period = 1.0 / fb
+    if per_pass or orbit_scale:
         w = np.column_stack([u[:, 0], u[:, 1], v[:, 0], v[:, 1]])
         scale = np.maximum(np.ptp(w, axis=0), 1e-300)
     _, us, vs = poincare_section(t, u, v, period, t0=t[0])
