@@ -237,3 +237,30 @@ def test_sweep_table_in_supports_and_flexible_schemas():
         read_supports_case("two-bearing-rotor", ["sweep.bogus=1"])
     with pytest.raises(InputError, match="sweep.transient = '0.03 s' is invalid"):
         read_flexible_case("flexible-rotor", ["sweep.duration='0.01 s'"])
+
+
+@pytest.mark.slow
+def test_response_nonlinear_is_the_linear_response_on_linear_supports(tmp_path):
+    """``rebdyn response --nonlinear`` on the rotor on linear supports: the time runs' half
+    peak-to-peak of x and y at the centre of mass and both supports (no housings) equal the
+    linearised |X|, |Y| within 1 % at every speed, up and down (the motion is the linear
+    one), and --plot draws both."""
+    import json
+
+    case = tmp_path / "linear-rotor.toml"
+    case.write_text(LINEAR_CASE.replace('"4000:7000:13"', '"4500:6500:5"'), "utf-8")
+    fig = tmp_path / "nl.png"
+    res = rebdyn_here("response", str(case), "--speeds", "4500:6500:5", "--nonlinear",
+                      "--json", "--plot", str(fig))
+    assert res.returncode == 0, res.stderr
+    d = json.loads(res.stdout)
+    nl = d["nonlinear"]
+    assert set(nl["directions"]) == {"up", "down"}
+    assert set(nl["directions"]["up"]) == {"A", "B", "com"}
+    for name in nl["directions"]["up"]:
+        for axis in "xy":
+            lin = np.array(d["stations"][name][axis]["amplitude"])
+            for direction in ("up", "down"):
+                got = np.array(nl["directions"][direction][name][axis])
+                np.testing.assert_allclose(got, lin, rtol=1e-2, err_msg=f"{name} {axis}")
+    assert fig.stat().st_size > 0

@@ -128,7 +128,7 @@ OTHER_OPTIONS = {
                  "--channel", "--units", "--tach", "--ppr", "--harmonics"},
     "flexible": {"--out", "--set", "--json", "--cycle-points"},
     "static": {"--plot", "--set", "--json"},
-    "response": {"--stations", "--plot", "--polar", "--dofs", "--set", "--json",
+    "response": {"--stations", "--plot", "--polar", "--dofs", "--set", "--json", "--nonlinear",
                  "--cycle-points"},
     "case show": set(),
     "case list": set(),

@@ -167,6 +167,11 @@ def response_cmd(
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object in SI."),
     cycle_points: int = typer.Option(None, "--cycle-points", help="Cage angles per "
                                      "element-pass cycle of the bearings' averaged tangent."),
+    nonlinear: bool = typer.Option(False, "--nonlinear", help="Also the nonlinear response: "
+                                   "time runs swept up and down over the same speeds (the "
+                                   "case's [sweep] duration and transient), half peak-to-peak "
+                                   "at the shared stations beside the linear |X|, |Y|; --plot "
+                                   "then draws both."),
 ) -> None:
     """Linearised unbalance response, critical speeds, amplification factors, API 684 margins.
 
@@ -188,6 +193,7 @@ def response_cmd(
         raise InputError(f"--cycle-points {cycle_points} is invalid: give an integer >= 8")
     resp, crit, op, points = response_data(case, speeds, stations, operating, sets, dofs,
                                            cycle_points)
+    nl = _nonlinear(case, resp, sets, dofs, quiet=json_out) if nonlinear else None
     if plot or polar:
         import matplotlib
 
@@ -199,7 +205,12 @@ def response_cmd(
 
         title = f"Unbalance response: {_name(case)}"
         if plot:
-            fig = bode_figure(resp, title, crit, op)
+            if nl is not None:
+                from ..plotting.response import nonlinear_figure
+
+                fig = nonlinear_figure(resp, nl, f"{title}: linearised and time runs")
+            else:
+                fig = bode_figure(resp, title, crit, op)
             save_figure(fig, plot)
             plt.close(fig)
         if polar:
@@ -210,7 +221,8 @@ def response_cmd(
         print_json({"linearisation": {"kind": "cycle-averaged tangent", "cycle_points": points},
                     "speeds": resp.speeds.tolist(),
                     "operating": None if op is None else list(op),
-                    "stations": resp.to_dict(), "critical_speeds": crit})
+                    "stations": resp.to_dict(), "critical_speeds": crit,
+                    **({} if nl is None else {"nonlinear": nl})})
         return
     from ..bearings.averaging import LINEARISATION
 
@@ -232,9 +244,70 @@ def response_cmd(
         print(_peak_line(x))
     if not crit:
         print("  no peak inside the speed range")
+    if nl is not None:
+        _print_nonlinear(resp, nl)
     for f in (plot, polar):
         if f:
             print(f"figure: {f}")
+
+
+def _nonlinear(case, resp, sets, dofs, quiet: bool) -> dict:
+    """The ``--nonlinear`` curves: a sweep up and down over the response's speeds."""
+    import sys
+
+    from ..analysis.nonlinear_response import nonlinear_curves, shared_stations
+    from ..errors import InputError
+    from ..sweeps import speed_sweep
+
+    if dofs is not None:
+        raise InputError(f"--dofs {dofs!r} is invalid with --nonlinear: the time runs take the "
+                         "case's DOF set; set it in the case (--set model.dofs=...)")
+    if not quiet:
+        print(f"nonlinear: sweeping {len(resp.speeds)} speeds up and down (time runs) ...",
+              file=sys.stderr, flush=True)
+    ds = speed_sweep(case, resp.speeds, "both", overrides=list(sets or []))
+    housed = [n.split("/")[0] for n in resp.X if n.endswith("/housing")]
+    common = shared_stations(resp.X, ds.station.values, housed)
+    if not common:
+        raise InputError(f"--nonlinear: the stations asked for ({', '.join(resp.X)}) are none "
+                         "the time runs keep with the same meaning (com, a support without a "
+                         "housing, a flexible rotor's named nodes)")
+    nl = nonlinear_curves(ds, common)
+    nl["sweep"] = {k: ds.attrs[k] for k in ("point_duration", "point_transient",
+                                            "steps_per_rev", "sweep_seconds")
+                   if k in ds.attrs}
+    return nl
+
+
+def _print_nonlinear(resp, nl: dict) -> None:
+    import numpy as np
+
+    from ..analysis.nonlinear_response import largest
+
+    sw = nl.get("sweep", {})
+    print(f"nonlinear response (time runs swept up and down, half peak-to-peak after "
+          f"{sw.get('point_transient', float('nan')):g} s at each speed; "
+          f"{sw.get('sweep_seconds', float('nan')):.0f} s):")
+    n_nl = np.asarray(nl["speeds"]) * RPM
+    for name in next(iter(nl["directions"].values())):
+        lin, i = largest(np.abs(resp.X[name][:, 1]))
+        parts = [f"linear |Y| {lin * 1e6:.3f} um at {resp.speeds[i] * RPM:.0f} rpm"]
+        for d, curves in nl["directions"].items():
+            v, j = largest(curves[name]["y"])
+            if j >= 0:
+                parts.append(f"{d} {v * 1e6:.3f} um at {n_nl[j]:.0f} rpm ({nl['kind'][d][j]})")
+        print(f"  {name:>16s}  largest y: " + "; ".join(parts))
+    for d, kinds in nl["kind"].items():
+        odd = sorted({k for k in kinds if not k.startswith("period")})
+        if odd:
+            print(f"  sweep {d}: {sum(not k.startswith('period') for k in kinds)} of "
+                  f"{len(kinds)} points not periodic ({', '.join(odd)}): there the value is "
+                  "the time run's envelope, not an orbit's amplitude")
+    for j in nl["jumps"]:
+        print(f"  jump ({j['direction']}): p-p uy at the sweep's response station "
+              f"({nl['response_station']}) {j['y_before'] * 1e6:.3g} -> "
+              f"{j['y_after'] * 1e6:.3g} um between {j['value_before'] * RPM:.0f} and "
+              f"{j['value_after'] * RPM:.0f} rpm")
 
 
 def register(app: typer.Typer) -> None:

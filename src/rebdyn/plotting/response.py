@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-__all__ = ["bode_figure", "polar_figure"]
+__all__ = ["bode_figure", "polar_figure", "nonlinear_figure"]
 
 RPM = 30.0 / math.pi
 
@@ -64,5 +64,44 @@ def polar_figure(resp, title: str):
     ax.set_title(f"{title}\nx amplitude (µm) at its phase (deg), {n0:.0f} to {n1:.0f} rpm "
                  "(dot: last speed)", fontsize=10)
     ax.legend(loc="upper left", bbox_to_anchor=(1.08, 1.0), borderaxespad=0.0)
+    fig.tight_layout()
+    return fig
+
+
+def nonlinear_figure(resp, nl: dict, title: str):
+    """The y amplitude (um, log scale) against speed (rpm) at each station the linear and the
+    nonlinear response share: the linearised ``|Y|`` as a line, the time runs' half
+    peak-to-peak of y as markers (sweep up filled, down hollow), a cross over each point
+    whose run is not periodic (its value an envelope, not an orbit's amplitude)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8.5, 5.0))
+    n_lin = resp.speeds * RPM
+    n_nl = np.asarray(nl["speeds"]) * RPM
+    first = True
+    for name in next(iter(nl["directions"].values())):
+        (line,) = ax.semilogy(n_lin, np.abs(resp.X[name][:, 1]) * 1e6,
+                              label=f"{name}: linearised |Y|")
+        c = line.get_color()
+        for d, style in (("up", dict(marker="^", mfc=c)), ("down", dict(marker="v", mfc="none"))):
+            if d not in nl["directions"]:
+                continue
+            y = np.asarray(nl["directions"][d][name]["y"]) * 1e6
+            ax.semilogy(n_nl, y, ls="none", ms=6, mec=c, label=f"{name}: time runs, sweep {d}",
+                        **style)
+            odd = np.array([not k.startswith("period") for k in nl["kind"][d]])
+            if odd.any():
+                ax.semilogy(n_nl[odd], y[odd], "x", color="0.35", ms=4, mew=0.8,
+                            label="not periodic (envelope)" if first else None)
+                first = False
+    from matplotlib.ticker import LogFormatter
+
+    ax.yaxis.set_major_formatter(LogFormatter(labelOnlyBase=False))
+    ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 0.5)))
+    ax.set_xlabel("shaft speed (rpm)")
+    ax.set_ylabel("amplitude of y (µm): |Y|, or half peak-to-peak")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     fig.tight_layout()
     return fig
