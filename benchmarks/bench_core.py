@@ -73,7 +73,7 @@ def _rk4_rows() -> list[dict]:
 
 def _supports_row() -> list[dict]:
     from rebdyn.cases.supports import read_supports_case
-    from rebdyn.supports_cli import plan_supports
+    from rebdyn.supports_plan import plan_supports
     from rebdyn.supports_run import simulate_supported
 
     sc, base = read_supports_case("two-bearing-rotor", ['run.duration="0.1 s"',

@@ -46,7 +46,7 @@ def _profile(folder: Path) -> dict:
     from rebdyn.cases.supports import SupportsCase
     from rebdyn.study.signal_store import SignalStore
     from rebdyn.study.signals import _unit_dict, _unit_mapping
-    from rebdyn.supports_cli import plan_supports
+    from rebdyn.supports_plan import plan_supports
     from rebdyn.supports_run import simulate_supported
 
     plan = _plan(1, ("outer",))

@@ -126,7 +126,7 @@ def two_bearing_campbell(path: Path) -> None:
 
 
 def two_bearing_runup(path_amp: Path, path_orbits: Path) -> None:
-    from rebdyn.supports_cli import plan_supports
+    from rebdyn.supports_plan import plan_supports
     from rebdyn.supports_run import simulate_supported
 
     sc, system = _two_bearing()

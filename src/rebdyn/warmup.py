@@ -143,8 +143,9 @@ def supports_tasks(full: bool = False) -> list[Task]:
 
 
 def _run_supports_task(task: SupportsTask) -> float:
+    from .analysis.supports_summary import supports_summary
     from .cases.supports import read_supports_case
-    from .supports_cli import plan_supports, supports_summary
+    from .supports_plan import plan_supports
     from .supports_run import simulate_supported
 
     t0 = time.perf_counter()

@@ -36,7 +36,7 @@ def test_supports_run_records_the_contact_angle_diagnose_uses():
     """A [[supports]] run records each support's contact angle (that of its cage ratio),
     which `rebdyn diagnose` takes for the frequencies."""
     from rebdyn.cases.supports import read_supports_case
-    from rebdyn.supports_cli import plan_supports
+    from rebdyn.supports_plan import plan_supports
     from rebdyn.supports_run import simulate_supported
 
     sc, base = read_supports_case("6205-outer-race", ["run.duration='0.002 s'",

@@ -18,8 +18,8 @@ from rebdyn.cases.supports import build_supported_rotor, read_supports_case
 from rebdyn.errors import InputError
 from rebdyn.measurement import add_noise, integration_step, resample, snr_of
 from rebdyn.supports import Housing, Loads, Support, SupportedRotor
-from rebdyn.supports_cli import plan_supports
 from rebdyn.supports_pack import pack_supports
+from rebdyn.supports_plan import plan_supports
 from rebdyn.supports_run import simulate_supported
 
 W1797 = 1797 * math.pi / 30

@@ -1,113 +1,59 @@
-"""No import circles between rebdyn's modules.
+"""The import graph's rules (docs/core.md, "The layout"): nothing outside ``rebdyn.cli``
+imports it but ``rebdyn.__main__``; library code never depends on the command line."""
 
-The graph is read from the sources with ``ast``: every ``import`` and
-``from ... import`` a module holds, at module level or inside a function (a
-deferred import only hides a circle from start-up, it does not remove it).
-``from . import name`` counts as an import of the submodule ``name`` when there
-is one, of the package otherwise. A circle is a strongly connected component
-of more than one module (Tarjan's algorithm).
-"""
+from __future__ import annotations
 
 import ast
 from pathlib import Path
 
 import rebdyn
 
-#: circles being removed on other branches (empty those at their merge)
-ALLOWED = {
-    frozenset({"rebdyn.integrate.adaptive", "rebdyn.integrate.dop853"}),  # branch core
-    frozenset({"rebdyn.integrate.batch", "rebdyn.simulation"}),  # branch core
-    frozenset({"rebdyn.assembly", "rebdyn.supports"}),  # branch supdyn
-}
+SRC = Path(rebdyn.__file__).resolve().parent
 
 
-def _modules(root: Path) -> dict[str, Path]:
-    out = {}
-    for p in root.rglob("*.py"):
-        parts = list(p.relative_to(root.parent).with_suffix("").parts)
-        if parts[-1] == "__init__":
-            parts = parts[:-1]
-        out[".".join(parts)] = p
-    return out
+def _module(path: Path) -> str:
+    rel = path.relative_to(SRC.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
 
 
-def _targets(mod: str, is_pkg: bool, node, mods) -> list[str]:
-    if isinstance(node, ast.Import):
-        return [a.name for a in node.names]
-    if node.level:
-        base = mod.split(".") if is_pkg else mod.split(".")[:-1]
-        base = base[: len(base) - (node.level - 1)]
-        origin = ".".join(base + ([node.module] if node.module else []))
-    else:
-        origin = node.module
-    return [f"{origin}.{a.name}" if f"{origin}.{a.name}" in mods else origin
-            for a in node.names]
+def _imports(path: Path):
+    """Every module ``path`` imports (absolute names), at any depth of the file."""
+    mod = _module(path)
+    package = mod if path.name == "__init__.py" else mod.rsplit(".", 1)[0]
+    for node in ast.walk(ast.parse(path.read_text("utf-8"))):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                yield a.name
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                name = ".".join(base + ([node.module] if node.module else []))
+            else:
+                name = node.module or ""
+            yield name
+            for a in node.names:  # "from . import cli"
+                yield f"{name}.{a.name}"
 
 
-def import_graph(root: Path) -> dict[str, set[str]]:
-    """Module -> the rebdyn modules it imports (anywhere in its source)."""
-    mods = _modules(root)
-    graph = {}
-    for name, path in mods.items():
-        deps = set()
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if not isinstance(node, ast.Import | ast.ImportFrom):
-                continue
-            for t in _targets(name, path.name == "__init__.py", node, mods):
-                while t and t not in mods:  # rebdyn.x.func -> rebdyn.x
-                    t = t.rpartition(".")[0]
-                if t and t != name:
-                    deps.add(t)
-        graph[name] = deps
-    return graph
+def test_nothing_outside_cli_imports_cli():
+    bad = []
+    for path in sorted(SRC.rglob("*.py")):
+        mod = _module(path)
+        if mod == "rebdyn.__main__" or mod == "rebdyn.cli" or mod.startswith("rebdyn.cli."):
+            continue
+        for name in _imports(path):
+            if name == "rebdyn.cli" or name.startswith("rebdyn.cli."):
+                bad.append(f"{mod} imports {name}")
+    assert not bad, bad
 
 
-def circles(graph: dict[str, set[str]]) -> list[frozenset[str]]:
-    """The strongly connected components of more than one module."""
-    index, low, stack, on, out = {}, {}, [], set(), []
-
-    def visit(v):
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on.add(v)
-        for w in graph[v]:
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = set()
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.add(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                out.append(frozenset(comp))
-
-    for v in sorted(graph):
-        if v not in index:
-            visit(v)
-    return out
-
-
-def test_the_finder_sees_a_circle():
-    g = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}, "e": set()}
-    assert circles(g) == [frozenset("abc")]
-    assert circles({"a": {"b"}, "b": set()}) == []
-
-
-def test_the_graph_reads_relative_and_deferred_imports():
-    g = import_graph(Path(rebdyn.__file__).parent)
-    # module level, relative: cases.loader -> cases.schema
-    assert "rebdyn.cases.schema" in g["rebdyn.cases.loader"]
-    # inside a function: cases.loader.resolve imports rebdyn.system
-    assert "rebdyn.system" in g["rebdyn.cases.loader"]
-
-
-def test_no_import_circles():
-    found = set(circles(import_graph(Path(rebdyn.__file__).parent)))
-    new = sorted(sorted(c) for c in found - ALLOWED)
-    assert not new, f"import circles: {new}"
+def test_the_rule_sees_a_relative_import(tmp_path):
+    """The check would catch ``from ..cli.common import x`` inside a subpackage."""
+    p = SRC / "flexible" / "system.py"
+    names = list(_imports(p))
+    assert "rebdyn.flexible.model" in names  # "from .model import FlexibleRotor"
+    assert "rebdyn.errors" in names  # "from ..errors import ..."

@@ -20,7 +20,7 @@ from rebdyn.diagnostics import characteristic_frequencies
 from rebdyn.study import StudyInterrupted
 from rebdyn.study.signal_store import SignalStore, record_dataset, run_signal_study
 from rebdyn.study.signals import plan_signals, unit_case_toml
-from rebdyn.supports_cli import plan_supports
+from rebdyn.supports_plan import plan_supports
 from rebdyn.supports_run import simulate_supported
 from tests.hypothesis_profiles import examples
 

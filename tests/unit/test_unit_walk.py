@@ -510,7 +510,7 @@ def _read(key, run):
 
 def _supports_si(key, value):
     from rebdyn.cases.supports import parse_modes_speeds, read_supports_case
-    from rebdyn.supports_cli import plan_supports
+    from rebdyn.supports_plan import plan_supports
 
     spec = (BASES["shaft_diameter"] if key == "rotor.shaft_diameter" else
             "two-bearing-rotor" if key.startswith(_TWO) else "6205-outer-race")
@@ -722,7 +722,7 @@ def test_a_supports_case_reads_bare_numbers_as_a_single_bearing_case_does():
     (it was 3000 rad/s), a bare angle 90 is 90 degrees (it was 90 rad), [modes] speeds
     [0, 10000] are rpm, and z = 150 is refused with the hint."""
     from rebdyn.cases.supports import parse_modes_speeds, read_supports_case
-    from rebdyn.supports_cli import plan_supports
+    from rebdyn.supports_plan import plan_supports
 
     sc, base = read_supports_case("two-bearing-rotor", [
         "speed.shaft=3000", "speed.end=9000", "unbalance.planes[0].angle=90",

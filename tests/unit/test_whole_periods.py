@@ -78,7 +78,7 @@ def test_couple_unbalance_moves_the_supports_not_the_centre_of_mass():
 
 
 def test_supports_text_summary_shows_each_support(tmp_path, capsys):
-    from rebdyn.supports_cli import print_supports_summary
+    from rebdyn.cli.supports_cmds import print_supports_summary
 
     system = _rotor([UnbalancePlane(0.1, U, 0.0), UnbalancePlane(-0.1, U, math.pi)])
     s = supports_summary(_run(system))

@@ -57,7 +57,7 @@ continue_cmd.register(app)
 warmup_cmd.register(app)
 diagnose_cmd.register(app)
 
-from ..flexible.cli import register as _register_flexible  # noqa: E402
+from .flexible_cmd import register as _register_flexible  # noqa: E402
 
 _register_flexible(app)
 

@@ -132,7 +132,7 @@ def modes_cmd(
         raise InputError(f"--shapes {shapes!r} is invalid with --stability: the shapes are the "
                          "modes at the first speed of rebdyn modes without it")
     if is_flexible_case(case):  # docs/flexible.md, "Linear modes"
-        from ..flexible.modes_cli import flexible_modes
+        from .flexible_modes import flexible_modes
 
         flexible_modes(case, speeds, sets, plot, shapes, json_out, cycle_points=cycle_points,
                        stability=stability, dofs=dofs, combinations=combinations)
@@ -164,8 +164,8 @@ def modes_cmd(
         print_json({**to_json(system, c, eq, points), **extra})
         return
     from ..bearings.averaging import LINEARISATION
-    from ..flexible.modes_cli import critical_line, mode_line
     from ..numfmt import plural
+    from .flexible_modes import critical_line, mode_line
 
     print(LINEARISATION.format(points=points))
     print(f"static equilibrium ({system.dofs} DOFs, {plural(len(system.supports), 'support')}), "

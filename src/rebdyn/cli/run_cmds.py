@@ -184,7 +184,7 @@ def run_cmd(
 
 
 def _run_flexible(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
-    """Run a flexible-rotor case (:mod:`rebdyn.flexible.cli`); False for any other case."""
+    """Run a flexible-rotor case (:mod:`rebdyn.cli.flexible_cmd`); False for any other case."""
     from ..flexible.case import is_flexible_case
 
     if not is_flexible_case(case):
@@ -195,7 +195,7 @@ def _run_flexible(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
         raise InputError(f"--csv {csv!r} is invalid with a flexible case: write --out FILE.nc")
     if out is not None and not out.endswith(".nc"):
         raise InputError(f"--out {out!r} is invalid: a result is a NetCDF file ending in .nc")
-    from ..flexible.cli import run_flexible
+    from .flexible_cmd import run_flexible
 
     run_flexible(case, _flexible_overrides(extra), out, json_out, quiet, simulate_run=True)
     return True
@@ -222,14 +222,14 @@ def _flexible_overrides(extra: list[str]) -> list[str]:
 
 
 def _run_supports(case, extra, dt_s, out, csv, json_out, quiet) -> bool:
-    """Run a ``[[supports]]`` case (:mod:`rebdyn.supports_cli`); False for any other case."""
+    """Run a ``[[supports]]`` case (:mod:`rebdyn.cli.supports_cmds`); False for any other case."""
     from ..cases.supports import read_supports_case
 
     got = read_supports_case(case, extra)
     if got is None:
         return False
     _supports_checks(dt_s, out)
-    from ..supports_cli import run_supports
+    from .supports_cmds import run_supports
 
     run_supports(*got, out=out, csv=csv, json_out=json_out, quiet=quiet)
     return True
@@ -275,7 +275,7 @@ def _run_recorded_supports(data, base, extra, from_result, dt_s, out, csv, json_
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
     _supports_checks(dt_s, out)
-    from ..supports_cli import run_supports
+    from .supports_cmds import run_supports
 
     run_supports(sc, base, out=out, csv=csv, json_out=json_out, quiet=quiet)
 
@@ -404,13 +404,13 @@ def case_check(
     from ..flexible.case import is_flexible_case
 
     if is_flexible_case(file):
-        from ..flexible.cli import check_flexible
+        from .flexible_cmd import check_flexible
 
         check_flexible(file, sets, resolve_objects)
         return
     got = read_supports_case(file, sets)
     if got is not None:
-        from ..supports_cli import check_supports
+        from .supports_cmds import check_supports
 
         check_supports(file, *got, resolve=resolve_objects)
         return

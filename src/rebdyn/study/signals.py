@@ -167,7 +167,7 @@ def plan_signals(sc, base: Path | None = None) -> SignalPlan:
     from ..bearings.defects import entry_time
     from ..cases.supports import _bearing
     from ..diagnostics import characteristic_frequencies
-    from ..supports_cli import plan_supports
+    from ..supports_plan import plan_supports
 
     st = dict(sc.study or {})
     unknown = sorted(set(st) - set(_STUDY_KEYS))
@@ -345,7 +345,7 @@ def simulate_unit(data: dict, base: str, support: int, samples: int, unit: dict)
     ``support`` (samples, 2) in m/s^2 and the SNR per direction (2,) in dB."""
     from ..cases.supports import SupportsCase
     from ..errors import ComputationError
-    from ..supports_cli import plan_supports
+    from ..supports_plan import plan_supports
     from ..supports_run import simulate_supported
 
     sc = SupportsCase.model_validate(_unit_mapping(data, support, unit))

@@ -55,8 +55,8 @@ def flexible_modes_data(case: str, speeds: str | None = None, sets=None,
     ``dofs`` is refused (:func:`rebdyn.flexible.case.flexible_case_system`)."""
     from ..bearings.averaging import DEFAULT_POINTS
     from ..cases.supports import parse_modes_speeds
-    from .case import flexible_case_system
-    from .modes import campbell, linearise
+    from ..flexible.case import flexible_case_system
+    from ..flexible.modes import campbell, linearise
 
     c, base, system = flexible_case_system(case, sets, dofs)
     spec = c.modes.speeds if speeds is None else speeds
@@ -93,15 +93,15 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
     from ..analysis.combinations import combinations_of, crossing_text
     from ..bearings.averaging import LINEARISATION
     from ..cases.builtins import case_name
-    from ..cli.common import print_json
+    from .common import print_json
 
     system, lin, c = flexible_modes_data(case, speeds, sets, cycle_points, dofs)
     combos = combinations_of(c, combinations)
     if stability:
         from ..analysis.stability import stability as follow
         from ..analysis.stability import stability_lines
+        from ..flexible.modes import modes_at
         from ..plotting.stability import write_stability_figure
-        from .modes import modes_at
 
         st = follow(c, lambda w: modes_at(lin, w), count=STABILITY_MODES)
         if plot:
@@ -121,9 +121,9 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
+        from ..flexible.plots import mode_shapes_figure
         from ..plotting.bearing import save_figure
         from ..plotting.modes import plot_campbell
-        from .plots import mode_shapes_figure
 
         if plot:
             top = 1.15 * max((m.frequency for m in c.modes[-1][:count]), default=1.0)

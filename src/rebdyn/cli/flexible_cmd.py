@@ -15,7 +15,7 @@ def summary(system, speed: float, cycle_points: int | None = None) -> dict:
     model's (SI: frequencies in Hz), on the one linearisation of ``rebdyn modes``
     (:func:`rebdyn.flexible.modes.linearise`: cycle-averaged bearing tangents)."""
     from ..bearings.averaging import DEFAULT_POINTS
-    from .modes import linearise, modes_at
+    from ..flexible.modes import linearise, modes_at
 
     lin = linearise(system, DEFAULT_POINTS if cycle_points is None else cycle_points)
     red = modes_at(lin, speed)
@@ -61,8 +61,8 @@ def flexible_cmd(
 def plan_flexible(case: str, sets):
     """``(case, system, run settings, step plan)`` of a flexible case: every refusal (one
     line, the size guards included) before the run."""
-    from .case import build_flexible_system, read_flexible_case, run_settings
-    from .response import step_plan
+    from ..flexible.case import build_flexible_system, read_flexible_case, run_settings
+    from ..flexible.response import step_plan
 
     c, base = read_flexible_case(case, sets)
     system = build_flexible_system(c, base)
@@ -72,7 +72,7 @@ def plan_flexible(case: str, sets):
 
 def check_flexible(case: str, sets, resolve: bool = True) -> None:
     """``rebdyn case check`` of a flexible case."""
-    from .case import read_flexible_case
+    from ..flexible.case import read_flexible_case
 
     if not resolve:
         read_flexible_case(case, sets)
@@ -90,9 +90,9 @@ def run_flexible(case: str, sets, out, json_out: bool, quiet: bool,
     with ``simulate_run`` the time response written to ``out`` (kept elsewhere when the
     write fails, as every run's result)."""
     from ..atomic import check_destination, write_or_keep
-    from ..cli.common import print_json
-    from .modes_cli import mode_line, static_line
-    from .response import simulate
+    from ..flexible.response import simulate
+    from .common import print_json
+    from .flexible_modes import mode_line, static_line
 
     if out is not None:
         check_destination(out, "--out")
