@@ -55,6 +55,8 @@ SHORTER = [
     ("sweep ", [("--speeds", "8000:9000:3"), ("--set", "sweep.duration='0.02 s'"),
                 ("--set", "sweep.transient='0.01 s'")]),
     ("continue ", [("--max-points", "3")]),
+    ("lyapunov ", [("--speeds", "10000,10500"), ("--duration", "0.05 s"),
+                   ("--transient", "0.01 s")]),
     ("flexible flexible-rotor --out", [("--set", "run.t_end='0.02 s'")]),
 ]
 

@@ -98,6 +98,9 @@ QUANTITY_FLAGS = {
     ("response", "--operating"): ("angular_velocity", ["{}:9000"]),
     ("continue", "--range"): ("angular_velocity", ["{}:9000"]),  # --parameter speed
     ("continue", "--switch-at"): ("angular_velocity", ["{}", "{},8500"]),
+    ("lyapunov", "--speeds"): ("angular_velocity", ["{}", "{}, 9000", "{}:9000:3"]),
+    ("lyapunov", "--duration"): ("time", ["{}"]),
+    ("lyapunov", "--transient"): ("time", ["{}"]),
     ("diagnose", "--speed"): ("angular_velocity", ["{}"]),
     ("diagnose", "--band"): ("frequency", ["{}:2 kHz"]),
     ("bearing", "--contact-angle"): ("angle", ["{}"]),
@@ -123,6 +126,7 @@ OTHER_OPTIONS = {
               "--stability"},
     "continue": {"--parameter", "--set", "--plot", "--sweep", "--out", "--switch",
                  "--ds-max", "--max-points", "--json"},
+    "lyapunov": {"--exponents", "--set", "--plot", "--out", "--json"},
     "warmup": {"--jobs", "--all", "--quiet", "--force", "--list"},
     "diagnose": {"--bearing", "--signal", "--spec", "--prewhiten", "--plot", "--json",
                  "--channel", "--units", "--tach", "--ppr", "--harmonics"},
@@ -215,6 +219,7 @@ def _argv(command, flag, value, tmp_path, result_nc):
         "modes": ["modes", "wang-zhu-2019"],
         "response": ["response", "wang-zhu-2019", "--speeds", "1000:2000:3"],
         "continue": ["continue", "balanced-rotor", "--range", "5000:6000"],
+        "lyapunov": ["lyapunov", "balanced-rotor", "--speeds", "10000"],
         "diagnose": ["diagnose", result_nc],
     }[command]
     if (command, flag) == ("bearing", "--contact-angle"):  # read with --frequencies only

@@ -17,6 +17,7 @@ from . import (
     continue_cmd,
     demo_cmd,
     diagnose_cmd,
+    lyapunov_cmd,
     modes_cmd,
     plot_cmd,
     reproduce_cmd,
@@ -54,6 +55,7 @@ modes_cmd.register(app)
 response_cmd.register(app)
 static_cmd.register(app)
 continue_cmd.register(app)
+lyapunov_cmd.register(app)
 warmup_cmd.register(app)
 diagnose_cmd.register(app)
 
@@ -64,7 +66,7 @@ _register_flexible(app)
 
 #: the commands that compute (and so may compile machine code the first time)
 COMPUTING = {"run", "sweep", "study", "reproduce", "demo", "modes", "response", "continue",
-             "flexible", "bearing", "diagnose", "static"}
+             "lyapunov", "flexible", "bearing", "diagnose", "static"}
 
 
 def _compile_notice(args: list[str]) -> None:

@@ -4,7 +4,10 @@
 - Mathieu equation in the canonical form ``x'' + (a - 2 q cos 2t) x = 0`` (period pi),
   p = [a, q] (Abramowitz & Stegun, *Handbook*, 1964, Ch. 20);
 - forced Duffing oscillator ``x'' + c x' + k x + alpha x^3 = F cos(W t)``,
-  p = [c, k, alpha, F, W].
+  p = [c, k, alpha, F, W];
+- the driven damped pendulum (below);
+- the Lorenz system (autonomous, no period: a :class:`~.lyapunov.VectorField` with its
+  RK4 step), p = [sigma, rho, beta].
 """
 
 from __future__ import annotations
@@ -15,8 +18,9 @@ import numpy as np
 from numba import njit
 
 from .field import Field
+from .lyapunov import VectorField
 
-__all__ = ["linear_oscillator", "mathieu", "duffing", "pendulum"]
+__all__ = ["linear_oscillator", "mathieu", "duffing", "pendulum", "lorenz"]
 
 
 @njit(cache=True)
@@ -99,3 +103,30 @@ def pendulum(gamma, beta=0.75 * math.pi, w0=3 * math.pi, w=2 * math.pi, steps=40
     p = [beta, w0, gamma, w]."""
     return Field(_pen_f, _pen_j, np.array([beta, w0, gamma, w], dtype=float), 2,
                  2 * math.pi / w, steps)
+
+
+@njit(cache=True)
+def _lorenz_f(t, x, p, dx):
+    dx[0] = p[0] * (x[1] - x[0])
+    dx[1] = x[0] * (p[1] - x[2]) - x[1]
+    dx[2] = x[0] * x[1] - p[2] * x[2]
+
+
+@njit(cache=True)
+def _lorenz_j(t, x, p, J):
+    J[0, 0] = -p[0]
+    J[0, 1] = p[0]
+    J[0, 2] = 0.0
+    J[1, 0] = p[1] - x[2]
+    J[1, 1] = -1.0
+    J[1, 2] = -x[0]
+    J[2, 0] = x[1]
+    J[2, 1] = x[0]
+    J[2, 2] = -p[2]
+
+
+def lorenz(sigma=10.0, rho=28.0, beta=8.0 / 3.0, dt=0.01) -> VectorField:
+    """The Lorenz system ``x' = sigma (y - x), y' = x (rho - z) - y, z' = x y - beta z``
+    (autonomous; trace of the Jacobian ``-(sigma + 1 + beta)``)."""
+    return VectorField(_lorenz_f, _lorenz_j, np.array([sigma, rho, beta], dtype=float), 3,
+                       float(dt), "autonomous")

@@ -16,6 +16,8 @@ turns by ``2 pi / Z`` (roller-pass frequency ``fb = Z c fs``, ``c`` the cage rat
 unbalance once per revolution (``fs``). With both present the period is ``q / fs`` when
 ``fb / fs = p / q`` with ``q <= MAX_DENOMINATOR`` (relative tolerance ``RATIO_TOL``);
 otherwise the forcing is quasi-periodic and there is no periodic orbit to find.
+:func:`rotor_vector_field` gives the same ``f`` and ``jac`` without needing a period (the
+Lyapunov exponents of :mod:`rebdyn.periodic.lyapunov` run on a quasi-periodic forcing too).
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ from ..rotor import UNB_NONE, UNB_PAPER, UNB_PAPER_PRINTED
 from ..system import dof_count, pack
 from .field import Field
 
-__all__ = ["rotor_field", "forcing_period", "MAX_DENOMINATOR", "RATIO_TOL"]
+__all__ = ["rotor_field", "rotor_parts", "rotor_vector_field", "forcing_kind", "forcing_period",
+           "MAX_DENOMINATOR", "RATIO_TOL"]
 
 MAX_DENOMINATOR = 50
 RATIO_TOL = 1e-9
@@ -92,6 +95,22 @@ def _phi_dependent(system) -> bool:
     return tab.shape[0] > 1 and not np.all(tab == tab[0])
 
 
+def forcing_kind(system) -> str:
+    """What drives a constant-speed system (module doc): ``"periodic"`` (a forcing
+    period exists), ``"quasi-periodic"`` (unbalance and varying compliance with ``fb/fs``
+    not a ratio ``p/q``, ``q <= MAX_DENOMINATOR``) or ``"autonomous"`` (neither forcing)."""
+    unb = system.unbalance.selector != UNB_NONE and system.unbalance.eccentricity != 0.0
+    vc = _phi_dependent(system)
+    if not (unb or vc):
+        return "autonomous"
+    if unb and vc:
+        ratio = system.bearing.elements * system.bearing.cage_ratio
+        fr = Fraction(ratio).limit_denominator(MAX_DENOMINATOR)
+        if abs(float(fr) - ratio) > RATIO_TOL * ratio:
+            return "quasi-periodic"
+    return "periodic"
+
+
 def forcing_period(system, where="case") -> tuple[float, str]:
     """``(T, description)`` of the forcing of a constant-speed system (module doc);
     :class:`InputError` when it has no period (no forcing, a ramp, quasi-periodic)."""
@@ -125,9 +144,11 @@ def forcing_period(system, where="case") -> tuple[float, str]:
                                 f"{fr.denominator}/fs"
 
 
-def rotor_field(system, dofs="auto", steps_per_revolution=256, where="case", u0=None):
-    """``(Field, x_guess)`` for a built system at constant speed (module doc); ``x_guess`` is
-    the static-load state from :func:`rebdyn.system.pack` (``u0`` or zero)."""
+def rotor_parts(system, dofs="auto", where="case", u0=None):
+    """``(p, n_state, x_guess)`` of the rotor's vector field (``_rotor_f``, ``_rotor_j``)
+    without its forcing period: the model checks of :func:`rotor_field` and the packed
+    parameters. The Lyapunov exponents (:mod:`rebdyn.periodic.lyapunov`) need no period,
+    so a quasi-periodic forcing is fine there."""
     from ..forces import FM_WZ_STEP
 
     if system.force_id == FM_WZ_STEP:
@@ -142,14 +163,48 @@ def rotor_field(system, dofs="auto", steps_per_revolution=256, where="case", u0=
         raise InputError(f"{where}: a bearing defect is invalid for periodic orbits: it breaks "
                          "the element-pass periodicity the forcing period is built on; run the "
                          "case in time (rebdyn run)")
-    T, what = forcing_period(system, where)
     n = dof_count(system, dofs)
     u = np.zeros(5) if u0 is None else np.asarray(u0, dtype=float)
     packed, x0 = pack(system, n, u, np.zeros(5))
     sc = eq.scratch(system.bearing.elements)
     p = (packed.sf, packed.si, packed.ipar, packed.fpar, packed.tab, packed.hist) + tuple(sc) \
         + (np.zeros((5, 5)),)
+    return p, 2 * n, x0
+
+
+def rotor_field(system, dofs="auto", steps_per_revolution=256, where="case", u0=None):
+    """``(Field, x_guess)`` for a built system at constant speed (module doc); ``x_guess`` is
+    the static-load state from :func:`rebdyn.system.pack` (``u0`` or zero)."""
+    p, n_state, x0 = rotor_parts(system, dofs, where, u0)
+    T, what = forcing_period(system, where)
     revs = T * system.speed.start / (2 * math.pi)
     steps = max(32, int(math.ceil(steps_per_revolution * revs)))
-    fld = Field(_rotor_f, _rotor_j, p, 2 * n, T, steps)
+    fld = Field(_rotor_f, _rotor_j, p, n_state, T, steps)
     return fld, x0, what
+
+
+def rotor_vector_field(system, dofs="auto", steps_per_revolution=256, where="case", u0=None):
+    """``(VectorField, x_guess)`` for a built system at constant speed: the same ``f`` and
+    ``jac`` as :func:`rotor_field`, no forcing period needed (quasi-periodic forcing is
+    fine), ``forcing`` from :func:`forcing_kind` (for :mod:`rebdyn.periodic.lyapunov`).
+    With a forcing period the RK4 step is :func:`rotor_field`'s (the period over its
+    steps) and the section is once per forcing period; otherwise the step is one shaft
+    revolution over ``steps_per_revolution`` and the section once per revolution."""
+    from .lyapunov import VectorField
+
+    ws = system.speed.start
+    if system.speed.end is not None and system.speed.end != ws:
+        raise InputError(f"{where}: speed ramp {ws:.6g} -> {system.speed.end:.6g} rad/s is "
+                         "invalid here: the Lyapunov exponents are of a constant speed")
+    if not ws > 0:
+        raise InputError(f"{where}: speed {ws:.6g} rad/s is invalid: it must be > 0")
+    p, n_state, x0 = rotor_parts(system, dofs, where, u0)
+    kind = forcing_kind(system)
+    N = int(steps_per_revolution)
+    if kind == "periodic":
+        T, _ = forcing_period(system, where)
+        steps = max(32, int(math.ceil(N * T * ws / (2 * math.pi))))
+        dt, name = T / steps, "once per forcing period"
+    else:
+        steps, dt, name = N, 2 * math.pi / ws / N, "once per shaft revolution"
+    return VectorField(_rotor_f, _rotor_j, p, n_state, dt, kind, steps, name), x0
