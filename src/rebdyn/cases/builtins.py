@@ -20,7 +20,7 @@ __all__ = ["builtin_names", "builtin_text", "builtin_data", "all_builtin_names",
 
 #: the commands that take each kind of case (``rebdyn --help``)
 KIND_COMMANDS = {
-    "single-bearing": "rebdyn run, sweep, continue, modes, study and case check",
+    "single-bearing": "rebdyn run, sweep, continue, lyapunov, modes, study and case check",
     "[[supports]]": "rebdyn run, modes, study, diagnose (of its result) and case check",
     "flexible": "rebdyn flexible, run, modes and case check",
 }
