@@ -23,9 +23,18 @@ def test_other_case_kinds_are_refused_in_one_line(case, fragment):
     assert "need a vector field with its Jacobian" in res.stderr
 
 
+def test_a_supports_case_file_is_refused_in_one_line(tmp_path):
+    from rebdyn.cases.builtins import all_builtin_text
+
+    f = tmp_path / "sup.toml"
+    f.write_text(all_builtin_text("two-bearing-rotor"), encoding="utf-8")
+    res = rebdyn_here("lyapunov", str(f), "--speeds", "10000")
+    assert_one_line_error(res, "[[supports]] case")
+
+
 def test_the_step_reading_is_refused_in_one_line():
     res = rebdyn_here("lyapunov", "wang-zhu-2019", "--speeds", "10000")
-    assert_one_line_error(res, "model.reading 'step' is invalid")
+    assert_one_line_error(res, "model.reading 'step' is invalid for Lyapunov exponents")
 
 
 @pytest.mark.parametrize("args, fragment", [

@@ -144,24 +144,25 @@ def forcing_period(system, where="case") -> tuple[float, str]:
                                 f"{fr.denominator}/fs"
 
 
-def rotor_parts(system, dofs="auto", where="case", u0=None):
+def rotor_parts(system, dofs="auto", where="case", u0=None, what="periodic orbits"):
     """``(p, n_state, x_guess)`` of the rotor's vector field (``_rotor_f``, ``_rotor_j``)
     without its forcing period: the model checks of :func:`rotor_field` and the packed
     parameters. The Lyapunov exponents (:mod:`rebdyn.periodic.lyapunov`) need no period,
-    so a quasi-periodic forcing is fine there."""
+    so a quasi-periodic forcing is fine there; ``what`` names the use in the messages."""
     from ..forces import FM_WZ_STEP
 
     if system.force_id == FM_WZ_STEP:
-        raise InputError(f"{where}: model.reading 'step' is invalid for periodic orbits: the "
+        raise InputError(f"{where}: model.reading 'step' is invalid for {what}: the "
                          "Wang-Zhu step reading has a step history, not a vector field; use "
                          "model.force = 'restoring' or reading = 'equilibrium'")
     if system.force_id not in (FM_RESTORING, FM_AFFINE):
-        raise InputError(f"{where}: model.force {system.force.name!r} is not supported by "
-                         "the periodic-orbit tools: use 'restoring' or 'wang-zhu' with reading "
-                         "'equilibrium'")
+        raise InputError(f"{where}: model.force {system.force.name!r} is not supported for "
+                         f"{what}: use 'restoring' or 'wang-zhu' with reading 'equilibrium'")
     if getattr(system.bearing, "defects", ()):
-        raise InputError(f"{where}: a bearing defect is invalid for periodic orbits: it breaks "
-                         "the element-pass periodicity the forcing period is built on; run the "
+        why = ("it breaks the element-pass periodicity the forcing period is built on"
+               if what == "periodic orbits" else "the spall's edges make the force "
+               "non-smooth, and the variational equations were not checked on it")
+        raise InputError(f"{where}: a bearing defect is invalid for {what}: {why}; run the "
                          "case in time (rebdyn run)")
     n = dof_count(system, dofs)
     u = np.zeros(5) if u0 is None else np.asarray(u0, dtype=float)
@@ -198,7 +199,7 @@ def rotor_vector_field(system, dofs="auto", steps_per_revolution=256, where="cas
                          "invalid here: the Lyapunov exponents are of a constant speed")
     if not ws > 0:
         raise InputError(f"{where}: speed {ws:.6g} rad/s is invalid: it must be > 0")
-    p, n_state, x0 = rotor_parts(system, dofs, where, u0)
+    p, n_state, x0 = rotor_parts(system, dofs, where, u0, "Lyapunov exponents")
     kind = forcing_kind(system)
     N = int(steps_per_revolution)
     if kind == "periodic":
