@@ -72,7 +72,7 @@ def continue_cmd(
         sw = load_dataset(sweep)
         if "pp_uy" not in sw or "speed" not in sw.dims:
             raise InputError(f"--sweep {sweep!r} is invalid: not a `rebdyn sweep` store")
-    problem = CaseProblem(case, parameter, sets)
+    problem = CaseProblem(case, parameter, sets, span=(a, b))
     problem(a)  # the case, the model and the forcing period are checked here
     from ..periodic.case_branch import branch_dataset, branch_json, case_branches
 
@@ -96,7 +96,7 @@ def continue_cmd(
         from ..plotting.bifurcation_branches import plot_branches
 
         plot_branches(ds, plot, sweep=sw, scale=1.0 / factor, unit=unit,
-                      span=(a * factor, b * factor) if problem.key == "speed.shaft" else None)
+                      span=(a * factor, b * factor) if problem.is_speed else None)
     if json_out:
         print_json(branch_json(ds))
         return

@@ -37,13 +37,16 @@ ALIASES = {
 
 
 def parameter_key(name: str):
-    """``(key, unit, factor, si_unit)`` of a ``--parameter`` (module doc)."""
+    """``(key, unit, factor, si_unit)`` of a ``--parameter`` (module doc); a support's
+    ``supports[i].clearance`` is in um like the ``clearance`` alias."""
     if name in ALIASES:
         return ALIASES[name]
     parts = name.split(".")
     if len(parts) < 2 or not all(p.strip() for p in parts):
         raise InputError(f"--parameter {name!r} is invalid: it must be "
                          f"{', '.join(ALIASES)} or a case field section.key (e.g. damping.beta)")
+    if parts[-1] == "clearance":
+        return (name,) + ALIASES["clearance"][1:]
     return name, "", 1.0, ""
 
 
@@ -88,46 +91,69 @@ def parse_range(text: str, unit: str = ""):
 
 
 class CaseProblem:
-    """``make(lam)``: the field of the case with the parameter set to ``lam`` (cached)."""
+    """``make(lam)``: the field of the case with the parameter set to ``lam`` (cached).
 
-    def __init__(self, case: str, parameter: str, overrides=None, dofs=None):
+    Every case kind: single-bearing (:func:`rebdyn.periodic.rotor_field.rotor_field`),
+    ``[[supports]]`` and flexible (:mod:`rebdyn.periodic.case_kinds`). ``span``: the
+    range (the parameter's unit), whose slowest speed sets a flexible field's step."""
+
+    def __init__(self, case: str, parameter: str, overrides=None, dofs=None, span=None):
+        from .case_kinds import kind_key, kind_of
+
         self.case = case
+        self.kind = kind_of(case)
         self.key, self.unit, self.factor, self.si_unit = parameter_key(parameter)
+        self.key = kind_key(parameter, self.key, self.kind)
+        self.is_speed = parameter == "speed" or self.key in ("speed.shaft", "run.speed")
         self.parameter = parameter
         self.overrides = list(overrides or [])
         self.dofs = dofs
+        self.span = span
         self._cache: dict = {}
         self._steps = None
         self.what = ""
         self._base = None
+        self.x_static = None
+        #: (2, n) the measured x and y from the state (None: x[0], x[1]) and where
+        self.measure_rows = None
+        self.measured_at = "the centre of mass"
 
-    def _speed_field(self, lam):
-        """The base field with the shaft speed changed: the speed enters Eq. 1 only through
-        the speed slots (unbalance, gyroscopic terms, cage angle) when the bearing has no
-        centrifugal terms; the period scales as 1 / speed."""
-        from .. import equations as eq
-
-        fld, w0 = self._base
-        w = lam * self.factor
-        if not w > 0:
-            raise InputError(f"--parameter speed = {lam:g} rpm is invalid: it must be > 0")
-        sf = fld.p[0].copy()
-        sf[eq.SF_WS0] = w
-        sf[eq.SF_WS1] = w
-        hist = fld.p[5].copy()
-        p = (sf,) + fld.p[1:5] + (hist,) + tuple(a.copy() for a in fld.p[6:])
-        return dataclasses.replace(fld, p=p, period=fld.period * w0 / w)
-
-    def _setting(self, lam):
+    def _settings(self, lam):
         v = repr(float(lam))
-        return f'{self.key}="{v} {self.unit}"' if self.unit else f"{self.key}={v}"
+        if self.is_speed and self.unit:
+            from .case_kinds import speed_settings
+
+            return speed_settings(self.key, f"{v} {self.unit}", self.kind)
+        return [f'{self.key}="{v} {self.unit}"' if self.unit else f"{self.key}={v}"]
 
     def system(self, lam):
+        """``(plan, case)`` of a single-bearing case at ``lam``."""
         from ..cases import read_case, resolve
 
-        c, base = read_case(self.case, self.overrides + [self._setting(lam)])
+        c, base = read_case(self.case, self.overrides + self._settings(lam))
         plan = resolve(c, base)
         return plan, c
+
+    def _build(self, lam):
+        """``(field, x_static, what, speed, at_speed)`` at ``lam``, from the case."""
+        if self.kind == "single":
+            plan, c = self.system(lam)
+            fld, x0, what = rotor_field(plan.system, self.dofs or plan.dofs,
+                                        c.integrator.steps_per_revolution,
+                                        where=f"case {self.case!r}")
+            fast = not getattr(c.bearing, "centrifugal", True)
+            return fld, x0, what, float(plan.system.speed.start), \
+                (_single_at_speed if fast else None)
+        from .case_kinds import build
+
+        slow = None
+        if self.is_speed and self.span is not None:
+            slow = min(abs(v) for v in self.span) * self.factor
+        b = build(self.kind, self.case, self.overrides + self._settings(lam), self.dofs,
+                  ws_min=slow)
+        if self.measure_rows is None:
+            self.measure_rows, self.measured_at = b.rows, b.measured_at
+        return b.field, b.x_static, b.what, b.speed, b.at_speed
 
     def __call__(self, lam):
         lam = float(lam)
@@ -135,14 +161,17 @@ class CaseProblem:
         if got is not None:
             return got
         if self._base is not None:  # speed without centrifugal terms: only the speed slots
-            fld = self._speed_field(lam)
+            fld0, w0, at_speed = self._base
+            w = lam * self.factor
+            if not w > 0:
+                raise InputError(f"--parameter speed = {lam:g} {self.unit} is invalid: it "
+                                 "must be > 0")
+            fld = at_speed(fld0, w0, w)
             self._cache[lam] = fld
             return fld
-        plan, c = self.system(lam)
-        fld, x0, what = rotor_field(plan.system, self.dofs or plan.dofs,
-                                    c.integrator.steps_per_revolution, where=f"case {self.case!r}")
-        if self.key == "speed.shaft" and not getattr(c.bearing, "centrifugal", True):
-            self._base = (fld, float(plan.system.speed.start))
+        fld, x0, what, w0, at_speed = self._build(lam)
+        if self.is_speed and at_speed is not None:
+            self._base = (fld, w0, at_speed)
         if self._steps is None:
             self._steps = fld.steps
             self.what = what
@@ -153,17 +182,40 @@ class CaseProblem:
         self._cache[lam] = fld
         return fld
 
+    def start_state(self, lam0):
+        """The state the transient at ``lam0`` starts from: the static equilibrium
+        (a single bearing: displaced 1 um along its load)."""
+        self(lam0)
+        x = np.array(self.x_static, dtype=float)
+        if self.kind != "single":
+            return x
+        plan, _ = self.system(lam0)
+        loads = plan.system.loads
+        n = x.size // 2
+        for i in range(min(n, 2)):
+            if loads[i] != 0:
+                x[i] = 1e-6 * np.sign(loads[i])
+        return x
+
+
+def _single_at_speed(fld, w0, w):
+    """The single-bearing field with the shaft speed changed: the speed enters Eq. 1 only
+    through the speed slots (unbalance, gyroscopic terms, cage angle) when the bearing has
+    no centrifugal terms; the period scales as 1 / speed."""
+    from .. import equations as eq
+
+    sf = fld.p[0].copy()
+    sf[eq.SF_WS0] = w
+    sf[eq.SF_WS1] = w
+    hist = fld.p[5].copy()
+    p = (sf,) + fld.p[1:5] + (hist,) + tuple(a.copy() for a in fld.p[6:])
+    return dataclasses.replace(fld, p=p, period=fld.period * w0 / w)
+
 
 def _start(problem, lam0, transient_periods, load_dir=1):
     fld = problem(lam0)
-    x = np.array(problem.x_static, dtype=float)
-    plan, _ = problem.system(lam0)
-    # start displaced along the load, then let the transient decay
-    loads = plan.system.loads
-    n = x.size // 2
-    for i in range(min(n, 2)):
-        if loads[i] != 0:
-            x[i] = 1e-6 * np.sign(loads[i])
+    x = problem.start_state(lam0)
+    # from the static state (displaced along the load), let the transient decay
     x, _ = flow(fld, x, 0.0, transient_periods * fld.period, transient_periods * fld.steps,
                 want_phi=False)
     if not np.all(np.isfinite(x)):
@@ -186,6 +238,8 @@ def case_branches(problem, lam0, lam1, transient_periods=400, switch=True, switc
     """The main branch from ``lam0`` to ``lam1`` and, with ``switch``, the period-2 branch
     of each of its period doublings (or of those nearest the values ``switch_at``,
     :func:`switch_points`): a list of :class:`~.arclength.Branch`."""
+    if problem.span is None and not problem._cache:
+        problem.span = (lam0, lam1)
     orb = _start(problem, lam0, transient_periods)
     main = continue_orbits(problem, lam0, lam1, orb.x0, orbit=orb, **kw)
     out = [main]
@@ -204,6 +258,8 @@ def case_branches(problem, lam0, lam1, transient_periods=400, switch=True, switc
 def _measures(problem, p):
     fld = problem(p.lam)
     xs = flow_states(fld, p.x0, 0.0, p.period, int(round(p.period / fld.period)) * fld.steps)
+    if problem.measure_rows is not None:  # a flexible rotor: x, y at its measured node
+        xs = xs @ problem.measure_rows.T
     uy = xs[:, 1]
     return float(np.ptp(xs[:, 0])), float(np.ptp(uy)), float(np.mean(uy))
 
@@ -243,7 +299,9 @@ def branch_dataset(problem, branches) -> xr.Dataset:
                               {"units": problem.si_unit, "case_key": problem.key})},
         attrs={"case": problem.case, "parameter": problem.parameter,
                "parameter_key": problem.key, "forcing": problem.what,
-               "state_size": n, "method": "single shooting, RK4 with variational equations, "
+               "state_size": n, "case_kind": problem.kind,
+               "measured_at": problem.measured_at,
+               "method": "single shooting, RK4 with variational equations, "
                "pseudo-arclength continuation (docs/periodic.md)"},
     )
     return ds
