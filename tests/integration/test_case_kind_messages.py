@@ -1,7 +1,8 @@
 """Messages about built-in cases and case kinds (issue 28, "Messages that send the user
 the wrong way"): every list of built-in cases is complete, and a ``[[supports]]`` or
 flexible case given to a command that takes single-bearing cases says so, and which
-commands take it."""
+commands take it (``rebdyn continue`` takes every kind: tests/integration/
+test_cli_continue.py)."""
 
 from __future__ import annotations
 
@@ -37,8 +38,7 @@ def test_case_list_and_case_show_name_every_case():
     assert res.returncode == 0 and "[[supports]]" in res.stdout and "[reduction]" in res.stdout
 
 
-@pytest.mark.parametrize("command", [["continue", "--range", "1000:2000"],
-                                     ["sweep", "--out", "s.nc"]])
+@pytest.mark.parametrize("command", [["sweep", "--out", "s.nc"]])
 @pytest.mark.parametrize("case, kind", [("two-bearing-rotor", "[[supports]]"),
                                         ("nu205-healthy", "[[supports]]"),
                                         ("flexible-rotor", "flexible")])
@@ -56,11 +56,9 @@ def test_a_supports_file_given_to_sweep(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     text = rebdyn_here("case", "show", "two-bearing-rotor").stdout
     (tmp_path / "sup.toml").write_text(text, encoding="utf-8")
-    for args in (["sweep", "sup.toml", "--out", "s.nc"],
-                 ["continue", "sup.toml", "--range", "1000:2000"]):
-        res = rebdyn_here(*args)
-        assert_one_line_error(res, "sup.toml is a [[supports]] case")
-        assert "rebdyn run, modes" in res.stderr
+    res = rebdyn_here("sweep", "sup.toml", "--out", "s.nc")
+    assert_one_line_error(res, "sup.toml is a [[supports]] case")
+    assert "rebdyn run, continue, modes" in res.stderr
 
 
 def test_an_unknown_case_names_every_builtin():

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_json
+from .cli_helpers import assert_one_line_error, rebdyn, rebdyn_here, rebdyn_json
 
 
 @pytest.mark.parametrize("args, fragment", [
@@ -62,3 +62,70 @@ def test_json_points_and_store(tmp_path):
 
     ds = load_dataset(out)
     assert ds.sizes["point"] == len(pts)
+
+
+# -- every case kind (docs/periodic.md, "Cases on several supports") ------------------------
+
+@pytest.mark.parametrize("case", ["two-bearing-rotor", "flexible-rotor"])
+def test_a_multi_support_case_as_written_is_quasi_periodic(case):
+    # two-bearing-rotor: a 6206 and an NU206 ECP and an unbalance; flexible-rotor: an
+    # unbalance and the NU205 ECP's element pass, fb/fs not a ratio p/q with q <= 50
+    res = rebdyn_here("continue", case, "--range", "3000:3100")
+    assert_one_line_error(res, "the forcing is quasi-periodic")
+    assert f"case '{case}'" in res.stderr
+
+
+def test_a_supports_file_is_read_as_such(tmp_path):
+    text = rebdyn_here("case", "show", "two-bearing-rotor").stdout
+    (tmp_path / "sup.toml").write_text(text, encoding="utf-8")
+    res = rebdyn_here("continue", str(tmp_path / "sup.toml"), "--range", "3000:3100")
+    assert_one_line_error(res, "the forcing is quasi-periodic: fb(locating)/fs")
+
+
+@pytest.mark.parametrize("case, parameter, key", [
+    ("two-bearing-rotor", "eccentricity", "unbalance.planes[0].amount"),
+    ("two-bearing-rotor", "clearance", "supports[0].clearance"),
+    ("flexible-rotor", "load", "loads.points[0].fy"),
+    ("flexible-rotor", "clearance", "supports[0].clearance"),
+])
+def test_a_parameter_the_kind_has_not_is_one_line(case, parameter, key):
+    res = rebdyn_here("continue", case, "--parameter", parameter, "--range", "1:2")
+    kind = "[[supports]]" if case == "two-bearing-rotor" else "flexible"
+    assert_one_line_error(res, f"--parameter {parameter} does not apply to a {kind} case")
+    assert key in res.stderr
+
+
+@pytest.mark.slow
+def test_two_bearing_rotor_branch_store_and_plot(tmp_path):
+    """A [[supports]] branch through the CLI: --json, --out, and `rebdyn plot --kind
+    bifurcation` of the store (the run-up of the case is replaced by the constant speed
+    of each orbit)."""
+    out = tmp_path / "t.nc"
+    d = rebdyn_json("continue", "two-bearing-rotor", "--range", "3000:3050", "--out", str(out),
+                    "--set", "unbalance.planes=[]", "--set",
+                    'supports[0].designation="NU206 ECP"', "--set",
+                    'supports[0].clearance="20 um"', "--set", 'loads.fy="-1 kN"', here=True)
+    pts = d["points"]
+    assert pts[0]["parameter_rpm"] == 3000.0 and pts[-1]["parameter_rpm"] == 3050.0
+    assert "T = 1/fb(locating)" in d["forcing"]
+    for p in pts:
+        assert len(p["multipliers"]) == 16 and math.isfinite(p["pp_uy"])
+    res = rebdyn_here("plot", str(out), "--kind", "bifurcation", "--out", str(tmp_path / "b.png"))
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "b.png").stat().st_size > 0
+    from rebdyn.io import load_dataset
+
+    ds = load_dataset(out)
+    assert ds.attrs["case_kind"] == "supports"
+    assert ds.attrs["measured_at"] == "the centre of mass"
+
+
+@pytest.mark.slow
+def test_flexible_rotor_branch(tmp_path):
+    d = rebdyn_json("continue", "flexible-rotor", "--range", "3000:3050", "--set",
+                    'unbalance[0].amount="0 g cm"', "--plot", str(tmp_path / "f.png"),
+                    here=True)
+    assert "T = 1/fb(A)" in d["forcing"]
+    assert d["points"][-1]["parameter_rpm"] == 3050.0
+    assert all(math.isfinite(p["pp_uy"]) for p in d["points"])
+    assert (tmp_path / "f.png").stat().st_size > 0

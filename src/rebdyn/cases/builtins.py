@@ -21,8 +21,9 @@ __all__ = ["builtin_names", "builtin_text", "builtin_data", "all_builtin_names",
 #: the commands that take each kind of case (``rebdyn --help``)
 KIND_COMMANDS = {
     "single-bearing": "rebdyn run, sweep, continue, modes, study and case check",
-    "[[supports]]": "rebdyn run, modes, study, diagnose (of its result) and case check",
-    "flexible": "rebdyn flexible, run, modes and case check",
+    "[[supports]]": "rebdyn run, continue, modes, study, diagnose (of its result) and case "
+                    "check",
+    "flexible": "rebdyn flexible, run, continue, modes and case check",
 }
 
 
@@ -129,8 +130,8 @@ def single_bearing_only(data: dict, where: str) -> None:
     read single-bearing cases only (sweep, continue, ...) say so and name the kind."""
     kind = case_kind(data)
     if kind != "single":
-        takes = ("rebdyn run, case check, modes and study" if kind == "supports"
-                 else "rebdyn flexible, run, case check and modes")
+        takes = ("rebdyn run, continue, case check, modes and study" if kind == "supports"
+                 else "rebdyn flexible, run, continue, case check and modes")
         raise InputError(f"{where} is a {KIND_TEXT[kind]}: this command takes single-bearing "
                          f"cases ([bearing]) only today; {takes} take this kind")
 

@@ -80,7 +80,8 @@ def branches_figure(ds, sweep=None, scale=None, unit=None, span=None):
                 ax.plot(w[k] * scale, s.pp_uy.values[k] * 1e6, m, ms=3, color="0.5",
                         ls="none", label=f"sweep {d}")
     ax.set_xlabel(f"{ds.attrs.get('parameter', 'parameter')}" + (f" ({unit})" if unit else ""))
-    ax.set_ylabel("p-p uy (um)")
+    at = ds.attrs.get("measured_at")  # a [[supports]] or flexible branch: where uy is
+    ax.set_ylabel(f"p-p uy at {at} (um)" if at else "p-p uy (um)")
     ax.legend(fontsize=7)
     if ds.attrs.get("case"):
         ax.set_title(f"{ds.attrs['case']}: periodic orbits over {ds.attrs.get('parameter', '')}",
