@@ -66,13 +66,11 @@ def test_json_points_and_store(tmp_path):
 
 # -- every case kind (docs/periodic.md, "Cases on several supports") ------------------------
 
-@pytest.mark.parametrize("case", ["two-bearing-rotor", "flexible-rotor"])
-def test_a_multi_support_case_as_written_is_quasi_periodic(case):
-    # two-bearing-rotor: a 6206 and an NU206 ECP and an unbalance; flexible-rotor: an
-    # unbalance and the NU205 ECP's element pass, fb/fs not a ratio p/q with q <= 50
-    res = rebdyn_here("continue", case, "--range", "3000:3100")
-    assert_one_line_error(res, "the forcing is quasi-periodic")
-    assert f"case '{case}'" in res.stderr
+def test_two_bearing_rotor_as_written_is_quasi_periodic():
+    # a 6206 and an NU206 ECP and an unbalance: fb/fs = 3.5804... is 1647/460, q > 50
+    res = rebdyn_here("continue", "two-bearing-rotor", "--range", "3000:3100")
+    assert_one_line_error(res, "the forcing is quasi-periodic: fb(locating)/fs = 3.58")
+    assert "case 'two-bearing-rotor'" in res.stderr
 
 
 def test_a_supports_file_is_read_as_such(tmp_path):

@@ -212,6 +212,14 @@ def test_two_bearing_rotor_as_written_is_quasi_periodic():
         CaseProblem("two-bearing-rotor", "speed", span=(3000, 3100))(3000.0)
 
 
+def test_flexible_rotor_as_written_has_the_common_period_of_four_revolutions():
+    # two NU205 ECP (Z = 13, cage ratio 21/52: fb/fs = 21/4 exactly) and an unbalance
+    pr = CaseProblem("flexible-rotor", "speed", span=(3000, 3100))
+    fld = pr(3000.0)
+    assert "fb(A)/fs = 21/4, T = 4/fs" in pr.what
+    assert fld.period == pytest.approx(4 / 50.0, rel=1e-12)
+
+
 @pytest.mark.parametrize("case, parameter, fragment", [
     ("two-bearing-rotor", "eccentricity", "unbalance.planes[0].amount"),
     ("two-bearing-rotor", "clearance", "supports[0].clearance"),
