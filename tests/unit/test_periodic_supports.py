@@ -212,6 +212,7 @@ def test_two_bearing_rotor_as_written_is_quasi_periodic():
         CaseProblem("two-bearing-rotor", "speed", span=(3000, 3100))(3000.0)
 
 
+@pytest.mark.slow
 def test_flexible_rotor_as_written_has_the_common_period_of_four_revolutions():
     # two NU205 ECP (Z = 13, cage ratio 21/52: fb/fs = 21/4 exactly) and an unbalance
     pr = CaseProblem("flexible-rotor", "speed", span=(3000, 3100))
