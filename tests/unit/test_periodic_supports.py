@@ -206,6 +206,24 @@ def test_two_bearing_rotor_branch():
     _check_jacobian(pr(brs[0].points[0].lam), brs[0].points[0].x0)
 
 
+def test_a_support_clearance_is_a_parameter_in_um():
+    """--parameter supports[1].clearance: a bare number of the range is in um; a wider
+    clearance lets the loaded rotor sink further (the static start)."""
+    sink = []
+    for c in (10.0, 30.0):
+        pr = CaseProblem("two-bearing-rotor", "supports[1].clearance",
+                         TWO_BEARING + ['speed.shaft="3000 rpm"', 'speed.end="3000 rpm"'])
+        assert (pr.unit, pr.factor, pr.si_unit) == ("um", 1e-6, "m")
+        pr(c)
+        sink.append(pr.x_static[1])
+    assert sink[1] < sink[0] < 0
+
+
+def test_another_parameter_on_a_run_up_is_refused():
+    with pytest.raises(InputError, match="speed ramp .* has no period"):
+        CaseProblem("two-bearing-rotor", "load", TWO_BEARING)(-1000.0)
+
+
 def test_two_bearing_rotor_as_written_is_quasi_periodic():
     # a 6206 and an NU206 ECP with an unbalance: fb/fs = 3.5804... is 1647/460
     with pytest.raises(InputError, match="quasi-periodic: fb.locating./fs = 3.58"):

@@ -14,7 +14,7 @@ def continue_cmd(
     case: str = typer.Argument(..., help="Built-in case name or a TOML case file."),
     parameter: str = typer.Option(
         "speed", help="speed (rpm), load (loads.fy, N), clearance (um), eccentricity (um) "
-        "or any case field section.key."),
+        "or any case field section.key (supports[0].clearance in um)."),
     range_: str = typer.Option(..., "--range", help="START:END in the parameter's unit, or "
                                "values with a unit, e.g. '30 Hz:150 Hz'."),
     sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
@@ -33,7 +33,8 @@ def continue_cmd(
     """Follow a case's periodic orbits over a parameter: stability and bifurcations.
 
     Shooting and pseudo-arclength continuation, with the orbits' Floquet
-    multipliers, their stability and the bifurcations between them.
+    multipliers, their stability and the bifurcations between them; single-bearing,
+    [[supports]] and flexible cases.
 
     Example: rebdyn continue balanced-rotor --parameter speed --range 5000:30000 --plot bif.png
     """

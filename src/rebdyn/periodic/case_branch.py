@@ -2,11 +2,15 @@
 
 The continuation parameter is a case field changed through the case overrides (the
 ``--set key.path=value`` mechanism of :mod:`rebdyn.cases`): each value rebuilds the
-system, then :func:`rebdyn.periodic.rotor_field.rotor_field` gives the field. Aliases
-with units: ``speed`` (``speed.shaft``, rpm), ``load`` (``loads.fy``, N), ``clearance``
-(``bearing.clearance``, um), ``eccentricity`` (``unbalance.eccentricity``, um); any other
-``section.key`` is set to the bare number. The Dataset (:func:`branch_dataset`) holds the
-parameter in SI.
+system, then :func:`rebdyn.periodic.rotor_field.rotor_field` gives the field of a
+single-bearing case, :mod:`rebdyn.periodic.case_kinds` that of a ``[[supports]]`` or
+flexible case (the speed only changes the speed slots when no bearing has centrifugal
+terms). Aliases with units: ``speed`` (``speed.shaft``, rpm; ``run.speed`` on a flexible
+case), ``load`` (``loads.fy``, N), ``clearance`` (``bearing.clearance``, um),
+``eccentricity`` (``unbalance.eccentricity``, um), each refused in one line on a kind
+without that key; any other ``section.key`` is set to the bare number, a
+``supports[i].clearance`` in um. The Dataset (:func:`branch_dataset`) holds the parameter
+in SI.
 """
 
 from __future__ import annotations
