@@ -127,3 +127,10 @@ def test_flexible_rotor_branch(tmp_path):
     assert d["points"][-1]["parameter_rpm"] == 3050.0
     assert all(math.isfinite(p["pp_uy"]) for p in d["points"])
     assert (tmp_path / "f.png").stat().st_size > 0
+
+
+def test_a_sweep_overlay_on_another_kind_is_one_line(tmp_path):
+    res = rebdyn_here("continue", "two-bearing-rotor", "--range", "3000:3100", "--sweep",
+                      str(tmp_path / "s.nc"))
+    assert_one_line_error(res, "--sweep")
+    assert "single-bearing cases only" in res.stderr

@@ -66,14 +66,20 @@ def continue_cmd(
         if not switch:
             raise InputError(f"--switch-at {switch_at!r} is invalid with --no-switch: "
                              "it chooses where to switch")
+    problem = CaseProblem(case, parameter, sets, span=(a, b))
     sw = None
+    if sweep is not None and problem.kind != "single":
+        from ..periodic.case_kinds import KIND_NAMES
+
+        raise InputError(f"--sweep {sweep!r} is invalid with a {KIND_NAMES[problem.kind]}: "
+                         "rebdyn sweep runs single-bearing cases only, so no sweep store is "
+                         "of this case")
     if sweep is not None:
         from ..io import load_dataset
 
         sw = load_dataset(sweep)
         if "pp_uy" not in sw or "speed" not in sw.dims:
             raise InputError(f"--sweep {sweep!r} is invalid: not a `rebdyn sweep` store")
-    problem = CaseProblem(case, parameter, sets, span=(a, b))
     problem(a)  # the case, the model and the forcing period are checked here
     from ..periodic.case_branch import branch_dataset, branch_json, case_branches
 
