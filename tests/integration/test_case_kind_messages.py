@@ -1,7 +1,8 @@
 """Messages about built-in cases and case kinds (issue 28, "Messages that send the user
 the wrong way"): every list of built-in cases is complete, and a ``[[supports]]`` or
 flexible case given to a command that takes single-bearing cases says so, and which
-commands take it."""
+commands take it (``rebdyn continue`` takes every kind: tests/integration/
+test_cli_continue.py)."""
 
 from __future__ import annotations
 
@@ -37,10 +38,8 @@ def test_case_list_and_case_show_name_every_case():
     assert res.returncode == 0 and "[[supports]]" in res.stdout and "[reduction]" in res.stdout
 
 
-@pytest.mark.parametrize("command", [["continue", "--range", "1000:2000"]])
-@pytest.mark.parametrize("case, kind", [("two-bearing-rotor", "[[supports]]"),
-                                        ("nu205-healthy", "[[supports]]"),
-                                        ("flexible-rotor", "flexible")])
+@pytest.mark.parametrize("command", [["study", "--out", "st"]])
+@pytest.mark.parametrize("case, kind", [("flexible-rotor", "flexible")])
 def test_a_case_of_another_kind_says_which_commands_take_it(command, case, kind, tmp_path,
                                                             monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -51,21 +50,24 @@ def test_a_case_of_another_kind_says_which_commands_take_it(command, case, kind,
     assert "required key" not in res.stderr
 
 
-def test_a_supports_file_given_to_continue(tmp_path, monkeypatch):
+def test_a_supports_file_given_to_lyapunov(tmp_path, monkeypatch):
+    """A command that does not take the kind says so in one line (rebdyn lyapunov has no
+    field of a [[supports]] case yet)."""
     monkeypatch.chdir(tmp_path)
     text = rebdyn_here("case", "show", "two-bearing-rotor").stdout
     (tmp_path / "sup.toml").write_text(text, encoding="utf-8")
-    res = rebdyn_here("continue", "sup.toml", "--range", "1000:2000")
-    assert_one_line_error(res, "sup.toml is a [[supports]] case")
-    assert "rebdyn run, sweep, modes" in res.stderr
+    res = rebdyn_here("lyapunov", "sup.toml", "--speeds", "1000:2000:2")
+    assert_one_line_error(res, "is a [[supports]] case")
 
 
+@pytest.mark.parametrize("command", [["sweep", "--out", "s.nc"], ["continue", "--range",
+                                                                   "1000:2000"]])
 @pytest.mark.parametrize("case", ["two-bearing-rotor", "flexible-rotor"])
-def test_sweep_takes_every_kind(case, tmp_path, monkeypatch):
-    """rebdyn sweep reads a [[supports]] and a flexible case (rebdyn.sweep_kinds): a bad
-    key of its [sweep] table is the case schema's one-line refusal, not the case kind's."""
+def test_sweep_and_continue_take_every_kind(command, case, tmp_path, monkeypatch):
+    """rebdyn sweep and continue read a [[supports]] and a flexible case: a bad key is the
+    case schema's one-line refusal, not the case kind's."""
     monkeypatch.chdir(tmp_path)
-    res = rebdyn_here("sweep", case, "--set", "sweep.bogus=1", "--out", "s.nc")
+    res = rebdyn_here(command[0], case, "--set", "sweep.bogus=1", *command[1:])
     assert_one_line_error(res, f"case '{case}': unknown key 'sweep.bogus'")
     assert "single-bearing" not in res.stderr
 

@@ -14,7 +14,7 @@ def continue_cmd(
     case: str = typer.Argument(..., help="Built-in case name or a TOML case file."),
     parameter: str = typer.Option(
         "speed", help="speed (rpm), load (loads.fy, N), clearance (um), eccentricity (um) "
-        "or any case field section.key."),
+        "or any case field section.key (supports[0].clearance in um)."),
     range_: str = typer.Option(..., "--range", help="START:END in the parameter's unit, or "
                                "values with a unit, e.g. '30 Hz:150 Hz'."),
     sets: list[str] = typer.Option(None, "--set", help=SET_HELP),
@@ -33,7 +33,8 @@ def continue_cmd(
     """Follow a case's periodic orbits over a parameter: stability and bifurcations.
 
     Shooting and pseudo-arclength continuation, with the orbits' Floquet
-    multipliers, their stability and the bifurcations between them.
+    multipliers, their stability and the bifurcations between them; single-bearing,
+    [[supports]] and flexible cases.
 
     Example: rebdyn continue balanced-rotor --parameter speed --range 5000:30000 --plot bif.png
     """
@@ -65,14 +66,20 @@ def continue_cmd(
         if not switch:
             raise InputError(f"--switch-at {switch_at!r} is invalid with --no-switch: "
                              "it chooses where to switch")
+    problem = CaseProblem(case, parameter, sets, span=(a, b))
     sw = None
+    if sweep is not None and problem.kind != "single":
+        from ..periodic.case_kinds import KIND_NAMES
+
+        raise InputError(f"--sweep {sweep!r} is invalid with a {KIND_NAMES[problem.kind]}: "
+                         "rebdyn sweep runs single-bearing cases only, so no sweep store is "
+                         "of this case")
     if sweep is not None:
         from ..io import load_dataset
 
         sw = load_dataset(sweep)
         if "pp_uy" not in sw or "speed" not in sw.dims:
             raise InputError(f"--sweep {sweep!r} is invalid: not a `rebdyn sweep` store")
-    problem = CaseProblem(case, parameter, sets)
     problem(a)  # the case, the model and the forcing period are checked here
     from ..periodic.case_branch import branch_dataset, branch_json, case_branches
 
@@ -96,7 +103,7 @@ def continue_cmd(
         from ..plotting.bifurcation_branches import plot_branches
 
         plot_branches(ds, plot, sweep=sw, scale=1.0 / factor, unit=unit,
-                      span=(a * factor, b * factor) if problem.key == "speed.shaft" else None)
+                      span=(a * factor, b * factor) if problem.is_speed else None)
     if json_out:
         print_json(branch_json(ds))
         return
