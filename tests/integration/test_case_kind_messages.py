@@ -50,16 +50,6 @@ def test_a_case_of_another_kind_says_which_commands_take_it(command, case, kind,
     assert "required key" not in res.stderr
 
 
-def test_a_supports_file_given_to_lyapunov(tmp_path, monkeypatch):
-    """A command that does not take the kind says so in one line (rebdyn lyapunov has no
-    field of a [[supports]] case yet)."""
-    monkeypatch.chdir(tmp_path)
-    text = rebdyn_here("case", "show", "two-bearing-rotor").stdout
-    (tmp_path / "sup.toml").write_text(text, encoding="utf-8")
-    res = rebdyn_here("lyapunov", "sup.toml", "--speeds", "1000:2000:2")
-    assert_one_line_error(res, "is a [[supports]] case")
-
-
 @pytest.mark.parametrize("command", [["sweep", "--out", "s.nc"], ["continue", "--range",
                                                                    "1000:2000"]])
 @pytest.mark.parametrize("case", ["two-bearing-rotor", "flexible-rotor"])

@@ -13,23 +13,11 @@ from rebdyn.io import load_dataset
 from .cli_helpers import assert_one_line_error, rebdyn_here
 
 
-@pytest.mark.parametrize("case, fragment", [
-    ("two-bearing-rotor", "[[supports]] case"),
-    ("flexible-rotor", "flexible-rotor case"),
-])
-def test_other_case_kinds_are_refused_in_one_line(case, fragment):
-    res = rebdyn_here("lyapunov", case, "--speeds", "10000")
-    assert_one_line_error(res, fragment)
-    assert "need a vector field with its Jacobian" in res.stderr
-
-
-def test_a_supports_case_file_is_refused_in_one_line(tmp_path):
-    from rebdyn.cases.builtins import all_builtin_text
-
-    f = tmp_path / "sup.toml"
-    f.write_text(all_builtin_text("two-bearing-rotor"), encoding="utf-8")
-    res = rebdyn_here("lyapunov", str(f), "--speeds", "10000")
-    assert_one_line_error(res, "[[supports]] case")
+def test_a_defective_bearing_is_refused_in_one_line():
+    """A [[supports]] case with a spall (nu205-outer-race): its field's variational equations
+    are not checked on a spall's edges, so it is refused in one line, before any run."""
+    res = rebdyn_here("lyapunov", "nu205-outer-race", "--speeds", "1797")
+    assert_one_line_error(res, "defect")
 
 
 def test_the_step_reading_is_refused_in_one_line():

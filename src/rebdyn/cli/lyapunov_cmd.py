@@ -67,7 +67,8 @@ def lyapunov_cmd(
         check_destination(out, "--out")
     if plot is not None:
         check_destination(plot, "--plot")
-    fields = speed_fields(case, sets)  # the case's kind and model checked before any run
+    # the case's kind and model checked before any run, built at the slowest speed
+    fields = speed_fields(case, sets, float(min(w)))
     table = not json_out
     if table:
         print(HEADER)

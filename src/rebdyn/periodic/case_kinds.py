@@ -104,7 +104,8 @@ def _constant_speed(w0: float, w1: float, where: str, keys: str) -> None:
                          "period: periodic orbits need a constant speed")
 
 
-def build(kind: str, case: str, overrides, dofs=None, ws_min=None) -> Built:
+def build(kind: str, case: str, overrides, dofs=None, ws_min=None,
+          require_period: bool = True) -> Built:
     """The :class:`Built` field of a ``supports`` or ``flexible`` case with the overrides
     (``ws_min``: the slowest speed of a speed branch, rad/s, for the flexible step)."""
     where = f"case {case!r}"
@@ -121,7 +122,7 @@ def build(kind: str, case: str, overrides, dofs=None, ws_min=None) -> Built:
         w0, w1, _ = opts["speed"]
         _constant_speed(w0, w1, where, "speed.shaft -> speed.end")
         fld, x0, what = supports_field(system, w0, opts["unbalance"],
-                                       opts["steps_per_revolution"], where)
+                                       opts["steps_per_revolution"], where, require_period)
         return Built(fld, x0, what, w0, None, "the centre of mass", supports_at_speed)
     from ..cases.fields import si
     from ..flexible.case import build_flexible_system, read_flexible_case
@@ -134,6 +135,6 @@ def build(kind: str, case: str, overrides, dofs=None, ws_min=None) -> Built:
         _constant_speed(w0, si(c.run.speed_end, "angular_velocity", "run.speed_end"), where,
                         "run.speed -> run.speed_end")
     dt = None if c.run.dt is None else si(c.run.dt, "time_step", "run.dt")
-    fld, x0, what, rows, at = flexible_field(system, w0, dt, ws_min, where)
+    fld, x0, what, rows, at = flexible_field(system, w0, dt, ws_min, where, require_period)
     centrifugal = any(float(getattr(s.bearing, "speed", 0.0)) > 0 for s in system.supports)
     return Built(fld, x0, what, w0, rows, at, None if centrifugal else flexible_at_speed)

@@ -29,7 +29,7 @@ from ..bearings.kernels import plain
 from ..errors import InputError
 from ..flexible.kernels import _accel, _scratch, _support_forces
 from .field import Field
-from .period_rule import common_period
+from .period_rule import period_or_revolution
 from .supports_field import cage_dependent
 
 __all__ = ["flexible_field", "flexible_at_speed", "measure_node"]
@@ -84,25 +84,28 @@ def measure_node(system) -> tuple[int, str]:
     return s.node, f"node {s.node} ({s.name})"
 
 
-def flexible_field(system, ws: float, dt=None, ws_min=None, where: str = "case"):
+def flexible_field(system, ws: float, dt=None, ws_min=None, where: str = "case",
+                   require_period: bool = True):
     """``(Field, x_static, description, rows, measured_at)`` of a
     :class:`~rebdyn.flexible.system.FlexibleSystem` at the constant speed ``ws`` (rad/s):
     ``x_static`` the static equilibrium at rest, ``rows`` (2, 2 nr) the x and y of
     :func:`measure_node` from the state. ``dt``: the case's ``run.dt`` (None: half the RK4
     bound); ``ws_min``: the slowest speed the field will be moved to
-    (:func:`flexible_at_speed`), whose period sets the steps."""
+    (:func:`flexible_at_speed`), whose period sets the steps; ``require_period=False``: as
+    :func:`rebdyn.periodic.supports_field.supports_field`."""
     from ..flexible.response import step_plan
 
     for s in system.supports:
         if getattr(s.bearing, "kind", 0) >= 10:
             raise InputError(f"{where}: support {s.name!r} has a bearing defect, invalid for "
-                             "periodic orbits: it breaks the element-pass periodicity; run "
-                             "the case in time (rebdyn run)")
+                             "periodic orbits and Lyapunov exponents: it breaks the "
+                             "element-pass periodicity, and a spall's edges are not in the "
+                             "Jacobian; run the case in time (rebdyn run)")
     plan = step_plan(system, 1.0, speed=ws, method="rk4", dt=dt)
     unb = any(u.amount > 0 for u in system.unbalance)
     passes = [(s.name, s.bearing.elements * s.bearing.cage_ratio) for s in system.supports
               if not s.linear and cage_dependent(s.bearing)]
-    T, what = common_period(ws, unb, passes, where)
+    T, what = period_or_revolution(ws, unb, passes, where, require_period)
     n = system.M.shape[0]
     pk, _ = system.packed()
     Bu, amt, ang = system.unbalance_arrays()

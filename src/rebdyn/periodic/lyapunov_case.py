@@ -14,8 +14,8 @@ changes (:func:`~rebdyn.periodic.lyapunov.classify_exponents`).
 
 The kind of the case decides which vector field runs (:func:`speed_fields`, the one place
 that checks it): single-bearing cases through :mod:`rebdyn.periodic.rotor_field`;
-``[[supports]]`` and flexible cases are refused in one line until a field of that kind
-(the interface of :class:`~rebdyn.periodic.field.Field`) is plugged in there.
+``[[supports]]`` and flexible cases through the fields of ``rebdyn continue``
+(:class:`CaseKindFields`), with or without a common forcing period.
 """
 
 from __future__ import annotations
@@ -34,8 +34,8 @@ from .lyapunov import Z_SCORE, classify_exponents, lyapunov
 #: balanced rotor's stable orbits (about -30 1/s, docs/periodic.md)
 RESOLUTION = 10.0
 
-__all__ = ["RESOLUTION", "case_kind_of", "speed_fields", "SingleBearingFields", "lyapunov_sweep",
-           "sweep_json"]
+__all__ = ["RESOLUTION", "case_kind_of", "speed_fields", "SingleBearingFields", "CaseKindFields",
+           "lyapunov_sweep", "sweep_json"]
 
 
 def case_kind_of(case: str) -> str:
@@ -84,18 +84,65 @@ class SingleBearingFields:
                                   u0=system.u_static)
 
 
-def speed_fields(case: str, sets=None):
+class CaseKindFields:
+    """``field(omega)``: ``(VectorField, x_static)`` of a ``[[supports]]`` or flexible case
+    at the constant speed ``omega`` (rad/s): the fields of ``rebdyn continue``
+    (:mod:`rebdyn.periodic.supports_field`, :mod:`rebdyn.periodic.flexible_field`, analytic
+    Jacobians) built once at the case's speed and moved to each speed, without needing a
+    common forcing period (``two-bearing-rotor``'s two element passes and its unbalance
+    are incommensurate: ``forcing = "quasi-periodic"``, one revolution a section). uy is
+    measured where ``continue`` measures it (the centre of mass; a flexible rotor's first
+    disk)."""
+
+    def __init__(self, kind: str, case: str, sets=None, ws_min=None):
+        from ..cases.builtins import case_name
+        from .case_kinds import build, kind_key, speed_settings
+
+        self.kind = kind
+        self.case = case
+        self.name = case_name(case)
+        self.where = f"case {case!r}"
+        over = list(sets or [])
+        if ws_min is not None:  # built at constant speed (a run-up's end set to it too)
+            over += speed_settings(kind_key("speed", "speed.shaft", kind),
+                                   f"{float(ws_min)!r} rad/s", kind)
+        self.built = build(kind, case, over, ws_min=ws_min, require_period=False)
+        fld = self.built.field
+        revs = fld.period * self.built.speed / (2 * math.pi)
+        self.steps_per_rev = max(1, int(round(fld.steps / revs)))
+        self.measured_at = self.built.measured_at
+
+    def measure(self, samples: np.ndarray) -> np.ndarray:
+        """uy of the sampled states (rows: states)."""
+        rows = self.built.rows
+        return samples[:, 1] if rows is None else samples @ rows[1]
+
+    def __call__(self, omega: float):
+        from .lyapunov import VectorField
+
+        b = self.built
+        if omega != b.speed and b.at_speed is None:
+            raise InputError(f"{self.where}: its bearings carry centrifugal loads built at one "
+                             "speed: the Lyapunov exponents over speed need them off")
+        fld = b.field if omega == b.speed else b.at_speed(b.field, b.speed, float(omega))
+        forcing = ("quasi-periodic" if b.what.startswith("quasi-periodic") else
+                   "autonomous" if b.what.startswith("autonomous") else "periodic")
+        name = ("once per forcing period" if forcing == "periodic"
+                else "once per shaft revolution")
+        vf = VectorField(fld.f, fld.jac, fld.p, fld.n, fld.period / fld.steps, forcing,
+                         fld.steps, name)
+        return vf, b.x_static
+
+
+def speed_fields(case: str, sets=None, ws_min=None):
     """The per-speed vector fields of a case (``fields(omega) -> (field, x0)``), chosen by
-    the case's kind: the one place where a ``[[supports]]`` or flexible field plugs in.
-    Today those two kinds are refused in one line (no field of that kind yet)."""
+    the case's kind: the single-bearing rotor's (:class:`SingleBearingFields`), or a
+    ``[[supports]]`` or flexible case's (:class:`CaseKindFields`); ``ws_min``: the slowest
+    speed (a flexible field's step is set by it)."""
     kind = case_kind_of(case)
     if kind == "single":
         return SingleBearingFields(case, sets)
-    what = {"supports": "a [[supports]] case (a rigid rotor on several supports)",
-            "flexible": "a flexible-rotor case"}[kind]
-    raise InputError(f"case {case!r} is {what}: the Lyapunov exponents need a vector field "
-                     f"with its Jacobian (rebdyn.periodic.field.Field) for that kind, which "
-                     "rebdyn does not have yet; single-bearing cases run today")
+    return CaseKindFields(kind, case, sets, ws_min)
 
 
 def lyapunov_sweep(case, speeds, sets=None, exponents: int | None = None,
@@ -116,8 +163,9 @@ def lyapunov_sweep(case, speeds, sets=None, exponents: int | None = None,
     says which), ``pp_uy`` (its p-p, m), ``converge`` (speed, sample; the largest
     exponent's running estimate) with ``converge_time`` (s).
     """
-    fields = case if callable(case) else speed_fields(case, sets)
     w = np.asarray(speeds, dtype=float)
+    fields = case if callable(case) else speed_fields(
+        case, sets, float(np.min(w)) if w.size else None)
     if w.ndim != 1 or w.size < 1 or not np.all(w > 0):
         raise InputError(f"speeds = {speeds!r} is invalid: give one or more speeds > 0")
     if not (math.isfinite(duration) and duration > 0):
@@ -146,7 +194,8 @@ def lyapunov_sweep(case, speeds, sets=None, exponents: int | None = None,
         else:
             kind, zeros = classify_exponents(r.exponents, r.stderr, fld.forcing, z=z,
                                              floor=1.0 / r.duration, resolution=resolution)
-            uy = r.samples[:, 1]
+            uy = (fields.measure(r.samples) if hasattr(fields, "measure")
+                  else r.samples[:, 1])
             row = {"speed": om, "result": r, "kind": kind, "zeros": zeros,
                    "forcing": fld.forcing, "error": ""}
             row["pp_uy"] = float(np.ptp(uy)) if uy.size else math.nan

@@ -24,7 +24,7 @@ from fractions import Fraction
 from ..errors import InputError
 from .rotor_field import MAX_DENOMINATOR, RATIO_TOL
 
-__all__ = ["common_period"]
+__all__ = ["period_or_revolution", "common_period"]
 
 
 def common_period(ws: float, unbalance: bool, passes, where: str = "case") -> tuple[float, str]:
@@ -66,3 +66,17 @@ def common_period(ws: float, unbalance: bool, passes, where: str = "case") -> tu
                          "(docs/periodic.md)")
     return q / (r0 * fs), (f"{'unbalance and ' if unbalance else ''}element passes, "
                            f"{', '.join(parts)}, T = {q}/{ref}, fs = {fs:.6g} Hz")
+
+
+def period_or_revolution(ws: float, unbalance: bool, passes, where: str = "case",
+                         require_period: bool = True) -> tuple[float, str]:
+    """:func:`common_period`, or with ``require_period=False`` one shaft revolution where the
+    forcing has no common period (``"quasi-periodic ..."``) or none at all (``"autonomous
+    ..."``): what the Lyapunov exponents integrate over."""
+    try:
+        return common_period(ws, unbalance, passes, where)
+    except InputError as exc:
+        if require_period:
+            raise
+        kind = "quasi-periodic" if "quasi-periodic" in str(exc) else "autonomous"
+        return 2 * math.pi / ws, f"{kind} forcing: no common period ({exc})"

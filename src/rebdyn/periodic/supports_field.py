@@ -32,7 +32,7 @@ from ..bearings.kernels import KIND_DEFECT, KIND_TABLE, bearing_eval, plain
 from ..bearings.linear import KIND_LINEAR
 from ..errors import InputError
 from .field import Field
-from .period_rule import common_period
+from .period_rule import period_or_revolution
 
 __all__ = ["supports_field", "supports_at_speed", "cage_dependent"]
 
@@ -122,23 +122,27 @@ def _refuse_defects(supports, where):
     for s in supports:
         if getattr(s.bearing, "kind", 0) >= KIND_DEFECT:
             raise InputError(f"{where}: support {s.name!r} has a bearing defect, invalid for "
-                             "periodic orbits: it breaks the element-pass periodicity the "
-                             "forcing period is built on; run the case in time (rebdyn run)")
+                             "periodic orbits and Lyapunov exponents: it breaks the "
+                             "element-pass periodicity, and a spall's edges are not in the "
+                             "Jacobian; run the case in time (rebdyn run)")
 
 
 def supports_field(system, ws: float, unbalance: str = "classical",
-                   steps_per_revolution: int = 256, where: str = "case"):
+                   steps_per_revolution: int = 256, where: str = "case",
+                   require_period: bool = True):
     """``(Field, x_static, description)`` of a :class:`~rebdyn.supports.SupportedRotor` at
     the constant speed ``ws`` (rad/s) with the unbalance model ``unbalance``; ``x_static``
     the static equilibrium of all supports at rest
-    (:func:`rebdyn.supports_rhs.initial_state`)."""
+    (:func:`rebdyn.supports_rhs.initial_state`). ``require_period=False`` (the Lyapunov
+    exponents, which need none): a forcing without a common period gives the field over one
+    shaft revolution, ``description`` starting with ``"quasi-periodic"``."""
     from ..assembly import Layout
 
     _refuse_defects(system.supports, where)
     par = sr.pack_dynamics(system, speed=(ws, ws, 0.0), unbalance=unbalance)
     unb = (unbalance != "none" and any(p.amount > 0 for p in system.unbalance))
     passes = [(s.name, s.pass_order) for s in system.supports if cage_dependent(s.bearing)]
-    T, what = common_period(ws, unb, passes, where)
+    T, what = period_or_revolution(ws, unb, passes, where, require_period)
     lay = Layout(system)
     B = np.ascontiguousarray(np.array(lay.B, dtype=float))
     p = (par, sr.make_work(par), B, np.zeros((5, 5)))
