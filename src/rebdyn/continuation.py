@@ -24,7 +24,8 @@ from .system import Speed
 
 __all__ = ["SweepContext", "sweep_point", "point_context", "point_system", "system_at_speed",
            "constant_speed",
-           "point_summary", "response_summary", "failed_summary", "WATERFALL_F"]
+           "point_summary", "response_summary", "forcing_frequencies", "failed_summary",
+           "WATERFALL_F"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -146,18 +147,33 @@ def point_summary(system, omega: float, ds) -> dict:
     ``system`` at ``omega`` rad/s): peak-to-peak, mean and rms of uy, the
     once-per-revolution section, the waterfall spectrum and the class."""
     fs, fb = _frequencies(system, omega)
-    return response_summary(ds, omega, fs, fb, _unbalanced(system))
+    return response_summary(ds, omega, fs, fb, _unbalanced(system),
+                            forcing=forcing_frequencies(system, omega))
+
+
+def forcing_frequencies(system, omega: float) -> list[float]:
+    """The forcing frequencies (Hz) of a single-bearing system at ``omega`` rad/s:
+    ``fs`` with unbalance, ``fb`` when the bearing force depends on the cage angle (the
+    cases of :func:`rebdyn.periodic.rotor_field.forcing_period`)."""
+    from .periodic.rotor_field import varying_compliance
+
+    fs, fb = _frequencies(system, omega)
+    return ([fs] if _unbalanced(system) else []) + ([fb] if varying_compliance(system) else [])
 
 
 def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool,
-                     orbit_scale: bool = False) -> dict:
+                     orbit_scale: bool = False, forcing=None) -> dict:
     """:func:`point_summary` of any response ``ds`` holding ``u(time, dof)`` and
     ``v(time, dof)`` with ux, uy first (a single-bearing run, or the view of a
     station of a ``[[supports]]`` or flexible run, :mod:`rebdyn.sweep_kinds`):
     ``fs``, ``fb`` (Hz) the shaft and element-pass frequencies; ``unbalanced``:
     the rotor carries an unbalance (else the section is once per element pass,
     ``1/fb``, when ``fb`` is finite and > 0); ``orbit_scale``: the section's points
-    scaled by the orbit's peak-to-peak with unbalance too (:func:`_spectrum_and_kind`)."""
+    scaled by the orbit's peak-to-peak with unbalance too (:func:`_spectrum_and_kind`);
+    ``forcing``: the forcing frequencies (Hz) of the classification's lattice test
+    (:mod:`rebdyn.analysis.classify`). The class is ``kind``, the test that decided it
+    ``kind_rule``, the share of the power on the forcing lattice ``lattice_fraction``
+    (NaN: not tested)."""
     u = ds["u"].values
     y = u[:, 1]
     x = u[:, 0]
@@ -174,8 +190,13 @@ def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool,
         "poincare_uy": _per_rev(ds, fs),
         "error": "",
     }
-    summary["spectrum_uy"], summary["kind"] = _spectrum_and_kind(
-        ds, y, fs, summary, None if unbalanced or not math.isfinite(fb) else fb, orbit_scale)
+    summary["spectrum_uy"], c = _spectrum_and_kind(
+        ds, y, fs, summary, None if unbalanced or not math.isfinite(fb) else fb, orbit_scale,
+        forcing)
+    summary["kind"] = c.kind if c is not None else "too short"
+    summary["kind_rule"] = c.rule if c is not None else ""
+    summary["lattice_fraction"] = (float("nan") if c is None or c.lattice_fraction is None
+                                   else c.lattice_fraction)
     return summary
 
 
@@ -189,9 +210,9 @@ def _unbalanced(system) -> bool:
 WATERFALL_F = np.linspace(0.0, 8000.0, 801)
 
 
-def _spectrum_and_kind(ds, y, fs, summary, fb=None, orbit_scale=False):
+def _spectrum_and_kind(ds, y, fs, summary, fb=None, orbit_scale=False, forcing=None):
     """uy amplitude spectrum on the waterfall grid, and the classification of
-    the point (rule in analysis.classify).
+    the point (rule in analysis.classify; None: too short, fewer than 8 section points).
 
     With unbalance the section is once per shaft revolution, as the stored
     ``poincare_uy``, with the rule's default scale. Without unbalance (``fb``
@@ -225,9 +246,9 @@ def _spectrum_and_kind(ds, y, fs, summary, fb=None, orbit_scale=False):
         scale = np.maximum(np.ptp(w, axis=0), 1e-300)
     _, us, vs = poincare_section(t, u, v, period, t0=t[0])
     pts = np.column_stack([us[:, 0], us[:, 1], vs[:, 0], vs[:, 1]]) if len(P) else P
-    kind = (classify_signal(pts, y, dt, n_max=4, tol=2e-2, scale=scale).kind
-            if len(pts) >= 8 else "too short")
-    return spec, kind
+    c = (classify_signal(pts, y, dt, n_max=4, tol=2e-2, scale=scale, forcing=forcing)
+         if len(pts) >= 8 else None)
+    return spec, c
 
 
 def _per_rev(ds, fs):

@@ -68,6 +68,13 @@ class _Point:
         fs = omega / (2 * math.pi)
         return [fs * o if o > 0 else float("nan") for o in self.pass_orders]
 
+    def forcing(self, omega: float) -> list[float]:
+        """The forcing frequencies (Hz) at ``omega``: ``fs`` with unbalance, the ``fb``
+        of every rolling support (the classification's lattice, docs/supports.md)."""
+        fs = omega / (2 * math.pi)
+        return ([fs] if self.unbalanced else []) + [
+            f for f in self.fb_supports(omega) if math.isfinite(f)]
+
     def fb_at(self, omega: float) -> float:
         """fb at the response station: its support's, else the first rolling support's
         (NaN with linear supports only)."""
@@ -94,6 +101,7 @@ class _Point:
                 "pp_uy": nan, "pp_ux": nan,
                 "mean_uy": nan, "mean_ux": nan, "rms_uy": nan, "poincare_uy": [],
                 "spectrum_uy": np.full(WATERFALL_F.size, nan), "kind": kind, "error": error,
+                "kind_rule": "", "lattice_fraction": nan,
                 "station": {"names": list(self.stations),
                             **{k: [nan] * n for k in STATION_KEYS}}}
 
@@ -102,7 +110,7 @@ class _Point:
 
         view, fs, _, _ = run_view(ds, self.at)
         s = response_summary(view, omega, fs, self.fb_at(omega), self.unbalanced,
-                             orbit_scale=True)
+                             orbit_scale=True, forcing=self.forcing(omega))
         s["fb_support"] = self.fb_supports(omega)
         s["supports"] = self.support_names
         s["station"] = _stations(self.stations, self.station_signals(ds))

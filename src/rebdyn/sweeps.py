@@ -331,6 +331,8 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
     keys = ("pp_uy", "pp_ux", "mean_uy", "rms_uy")
     data = {k: np.full((nd, ns), np.nan) for k in keys}
     kinds = np.empty((nd, ns), dtype=object)
+    rules = np.empty((nd, ns), dtype=object)
+    lattice = np.full((nd, ns), np.nan)
     errors = np.empty((nd, ns), dtype=object)
     order_run = np.zeros((nd, ns), dtype="i4")
     spectra = np.full((nd, ns, WATERFALL_F.size), np.nan)
@@ -342,6 +344,8 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
             for k in keys:
                 data[k][i, j] = s[k]
             kinds[i, j] = str(s["kind"])
+            rules[i, j] = str(s.get("kind_rule", ""))
+            lattice[i, j] = s.get("lattice_fraction", np.nan)
             errors[i, j] = str(s.get("error", ""))
             spectra[i, j] = s["spectrum_uy"]
             sections[i][j] = np.asarray(s["poincare_uy"], dtype=float)
@@ -377,6 +381,12 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
                           "point stopped with a computation error (1) or not (0)"),
             "kind": var(kinds.astype(str), "",
                         "period-n / quasi-periodic / chaotic (analysis.classify)"),
+            "kind_rule": var(rules.astype(str), "",
+                             "the test of analysis.classify that decided kind: section, "
+                             "forcing lattice or strongest lines"),
+            "lattice_fraction": var(lattice, "",
+                                    "share of the uy power on the lattice of the forcing "
+                                    "frequencies (NaN: not tested, a common forcing period)"),
             "error": var(errors.astype(str), "", "computation error of the point, if any"),
             "run_order": var(order_run, "", "index of the point in its branch's run order"),
             "spectrum_uy": var(spectra, "m", "amplitude spectrum of uy (Hann)",
@@ -480,6 +490,8 @@ def sweep_summary(ds: xr.Dataset) -> dict:
             "mean_uy": b["mean_uy"].values,
             "rms_uy": b["rms_uy"].values,
             "kind": [str(k) for k in b["kind"].values],
+            **({"kind_rule": [str(k) for k in b["kind_rule"].values],
+                "lattice_fraction": b["lattice_fraction"].values} if "kind_rule" in b else {}),
             "failed": int(b["failed"].values.sum()),
             "errors": sorted({str(e) for e in b["error"].values if str(e)}),
         }
@@ -515,7 +527,7 @@ def write_sweep_csv(ds: xr.Dataset, path) -> Path:
         with open(tmp, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["direction", "speed [rad/s]", "speed [rpm]", "fs [Hz]", "fb [Hz]",
-                        *(f"{c} [m]" for c in cols), "kind", "failed"])
+                        *(f"{c} [m]" for c in cols), "kind", "failed", "kind_rule"])
             for d in ds["direction"].values:
                 b = ds.sel(direction=d)
                 for j in range(ds.sizes["speed"]):
@@ -523,5 +535,6 @@ def write_sweep_csv(ds: xr.Dataset, path) -> Path:
                                 repr(float(ds["speed_rpm"].values[j])),
                                 repr(float(ds["fs"].values[j])), repr(float(ds["fb"].values[j])),
                                 *(repr(float(b[c].values[j])) for c in cols),
-                                str(b["kind"].values[j]), int(b["failed"].values[j])])
+                                str(b["kind"].values[j]), int(b["failed"].values[j]),
+                                str(b["kind_rule"].values[j]) if "kind_rule" in b else ""])
     return path

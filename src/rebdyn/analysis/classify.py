@@ -14,6 +14,20 @@ The rule (stated so results can be checked):
    spectrum must not pass by covering itself). **quasi-periodic** if that
    fraction is at least ``line_fraction`` (0.95), else **chaotic** (a
    broadband spectrum).
+
+With the point's forcing frequencies given (``forcing``: ``fs`` with unbalance, the
+``fb`` of each rolling bearing) and no common period among them
+(:func:`rebdyn.analysis.forcing.common_period`), step 3 first asks whether the power
+lies on the lattice of their combinations: **quasi-periodic** (forced, a torus) if at
+least ``line_fraction`` of it is within ``±2`` bins of the lines
+``m_1 f_1 + ... + m_k f_k`` with ``|m_1| + ... + |m_k| <= 8``
+(:func:`rebdyn.analysis.forcing.lattice_fraction`; lower orders where those lines
+would cover more than a fifth of the bins); otherwise the strongest-lines test above
+decides, so a point is **chaotic** only when neither explains its spectrum. A forced
+response on three incommensurate frequencies has more than 30 significant lines, which
+the strongest-lines test alone called chaotic. ``rule`` names the test that decided:
+``"section"`` (step 2), ``"forcing lattice"`` or ``"strongest lines"``
+(docs/periodic.md, "Classification of a sweep point").
 """
 
 from __future__ import annotations
@@ -41,12 +55,20 @@ class Classification:
         Fraction of the spectral power in the strongest lines (step 3 of the rule).
     detail : str
         Why, in words.
+    rule : str
+        The test that decided: ``"section"``, ``"forcing lattice"``, ``"strongest
+        lines"`` ("" undetermined).
+    lattice_fraction : float or None
+        Fraction of the power on the forcing lattice (None: not tested, the forcing
+        has a common period or none given).
     """
 
     kind: str  # "period-n", "quasi-periodic", "chaotic", "undetermined"
     period: int | None
     line_fraction: float | None
     detail: str
+    rule: str = ""
+    lattice_fraction: float | None = None
 
     def __str__(self) -> str:
         return self.kind
@@ -80,7 +102,8 @@ def classify_section(
             break
         d = np.sqrt(np.sum((Q[n:] - Q[:-n]) ** 2, axis=1))
         if np.all(d <= tol):
-            return Classification(f"period-{n}", n, None, f"P(k+{n}) = P(k) within {tol:g}")
+            return Classification(f"period-{n}", n, None, f"P(k+{n}) = P(k) within {tol:g}",
+                                  "section")
     return Classification("undetermined", None, None, f"not periodic up to n = {n_max}")
 
 
@@ -93,16 +116,29 @@ def classify_signal(
     line_fraction: float = 0.95,
     lines: int = 30,
     scale=None,
+    forcing=None,
 ) -> Classification:
     """Full rule: period-n from the section, else quasi-periodic or chaotic from
-    the line content of the spectrum of ``x`` (uniform samples, step ``dt``)."""
+    the line content of the spectrum of ``x`` (uniform samples, step ``dt``);
+    ``forcing``: the forcing frequencies (Hz) for the lattice test (module doc)."""
+    from .forcing import common_period, distinct_frequencies, lattice_fraction
+
     c = classify_section(section_points, n_max=n_max, tol=tol, scale=scale)
     if c.kind != "undetermined":
         return c
     f, A = amplitude_spectrum(x, dt, window="hann")
     power = A[1:] ** 2
     if power.sum() == 0:
-        return Classification("period-1", 1, 1.0, "constant signal")
+        return Classification("period-1", 1, 1.0, "constant signal", "section")
+    lat = None
+    forced = distinct_frequencies(forcing or ())
+    if len(forced) > 1 and common_period(forced) is None:
+        lat, order = lattice_fraction(f[1:], power, forced)
+        if lat is not None and lat >= line_fraction:
+            return Classification("quasi-periodic", None, None,
+                                  f"{lat:.3f} of the power on the lattice of "
+                                  f"{len(forced)} forcing frequencies (order <= {order})",
+                                  "forcing lattice", lat)
     lines = max(1, min(lines, power.size // 25))
     order = np.argsort(power)[::-1]
     mask = np.zeros(power.size, dtype=bool)
@@ -118,4 +154,6 @@ def classify_signal(
             break
     frac = float(power[mask].sum() / power.sum())
     kind = "quasi-periodic" if frac >= line_fraction else "chaotic"
-    return Classification(kind, None, frac, f"{frac:.3f} of the power in {lines} lines")
+    more = "" if lat is None else f"; {lat:.3f} on the forcing lattice"
+    return Classification(kind, None, frac, f"{frac:.3f} of the power in {lines} lines{more}",
+                          "strongest lines", lat)

@@ -35,7 +35,7 @@ from ..rotor import UNB_NONE, UNB_PAPER, UNB_PAPER_PRINTED
 from ..system import dof_count, pack
 from .field import Field
 
-__all__ = ["rotor_field", "forcing_period", "MAX_DENOMINATOR", "RATIO_TOL"]
+__all__ = ["rotor_field", "forcing_period", "varying_compliance", "MAX_DENOMINATOR", "RATIO_TOL"]
 
 MAX_DENOMINATOR = 50
 RATIO_TOL = 1e-9
@@ -83,6 +83,12 @@ def _rotor_j(t, x, p, J):
         g = sf[eq.SF_IP] * ws
         J[8, 9] -= g / sf[eq.SF_M + 3]
         J[9, 8] += g / sf[eq.SF_M + 4]
+
+
+def varying_compliance(system) -> bool:
+    """Whether the system's bearing force depends on the cage angle (a forcing at
+    ``fb``)."""
+    return _phi_dependent(system)
 
 
 def _phi_dependent(system) -> bool:
