@@ -152,6 +152,7 @@ def speed_sweep(
     parallel: bool = False,
     workers: int | None = None,
     at: str | None = None,
+    notice=None,
 ) -> xr.Dataset:
     """Continuation sweep of a case over shaft speed.
 
@@ -178,6 +179,11 @@ def speed_sweep(
         The response station of a ``[[supports]]`` case (a support's name, default
         the first, or ``rotor``) or a flexible one (a node: a support or ``diskN``,
         default the first disk); a single-bearing case has ``rotor`` only.
+    notice : callable, optional
+        ``notice(line)`` before the run with the one-line warning of a ``[[supports]]``
+        or flexible sweep whose ``sweep.transient`` is shorter than the free vibration's
+        decay (:func:`rebdyn.sweep_decay.transient_warning`; also in
+        ``attrs["transient_warning"]``, the decay time in ``attrs["free_decay_time"]``).
 
     Returns
     -------
@@ -215,6 +221,14 @@ def speed_sweep(
     omegas = (sweep_speeds(sw.speeds, "sweep.speeds", bare="rpm") if speeds is None
               else sweep_speeds(speeds, "speeds"))
     dirs = ["up", "down"] if direction == "both" else [direction]
+    if target is not None:
+        from .sweep_decay import free_decay, transient_warning
+
+        decay = free_decay(point, omegas)
+        warn = transient_warning(decay, float(point.transient))
+        attrs.update({"free_decay_time": float(decay["time"]), "transient_warning": warn})
+        if warn and notice is not None:
+            notice(warn)
     t0 = time.perf_counter()
     done: dict = {d: [] for d in dirs}
 
@@ -328,7 +342,7 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
         if not np.array_equal(b.sorted_values, omegas):
             raise ValueError("branches_to_dataset needs branches over the same speeds")
     nd, ns = len(branches), omegas.size
-    keys = ("pp_uy", "pp_ux", "mean_uy", "rms_uy")
+    keys = ("pp_uy", "pp_ux", "mean_uy", "rms_uy", "pp_uy_spread")
     data = {k: np.full((nd, ns), np.nan) for k in keys}
     kinds = np.empty((nd, ns), dtype=object)
     rules = np.empty((nd, ns), dtype=object)
@@ -342,7 +356,7 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
         for j, q in enumerate(order):
             s = b.summaries[q]
             for k in keys:
-                data[k][i, j] = s[k]
+                data[k][i, j] = s.get(k, np.nan)
             kinds[i, j] = str(s["kind"])
             rules[i, j] = str(s.get("kind_rule", ""))
             lattice[i, j] = s.get("lattice_fraction", np.nan)
@@ -375,6 +389,8 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
             "pp_ux": var(data["pp_ux"], "m", "peak-to-peak ux over the saved window"),
             "mean_uy": var(data["mean_uy"], "m", "mean uy over the saved window"),
             "rms_uy": var(data["rms_uy"], "m", "RMS of uy about its mean"),
+            "pp_uy_spread": var(data["pp_uy_spread"], "m",
+                                "|p-p uy of the window's first half - of its second half|"),
             "fs": var(fs, "Hz", "shaft rotation frequency", ("speed",)),
             "fb": var(fb, "Hz", "roller-pass frequency (Z fc)", ("speed",)),
             "failed": var(failed.astype("i1"), "",
@@ -450,16 +466,20 @@ def is_sweep(ds: xr.Dataset) -> bool:
 
 def sweep_jumps(ds: xr.Dataset, var: str = "pp_uy"):
     """Jumps of ``var`` along each branch (:func:`rebdyn.analysis.find_jumps`,
-    failed points left out), with speeds in rpm."""
+    failed points left out), with speeds in rpm; for ``pp_uy`` a step must also
+    exceed twice the points' own scatter ``pp_uy_spread`` where the store has it."""
     from .analysis.sweep import find_jumps
 
     out = []
     rpm = ds["speed_rpm"].values
     for d in ds["direction"].values:
         y = ds[var].sel(direction=d).values
+        spread = (ds[f"{var}_spread"].sel(direction=d).values if f"{var}_spread" in ds
+                  else None)
         ok = np.isfinite(y)
         if ok.sum() >= 3:
-            out.extend(find_jumps(rpm[ok], y[ok], str(d)))
+            out.extend(find_jumps(rpm[ok], y[ok], str(d),
+                                  spread=None if spread is None else spread[ok]))
     return out
 
 

@@ -139,7 +139,9 @@ def sweep_cmd(
 
     try:
         ds = speed_sweep(plan, speeds, direction, progress=progress, parallel=parallel,
-                         workers=workers)
+                         workers=workers,
+                         notice=lambda line: bar.write(f"rebdyn: warning: {line}",
+                                                       file=sys.stderr))
     except SweepInterrupted as stop:
         # long work never loses what it finished: write the finished points
         bar.close()
@@ -244,6 +246,9 @@ def _print_summary(ds, s, out, csv) -> None:
     print(f"{n} speed{'' if n == 1 else 's'}, {rpm[0]:.0f} to {rpm[-1]:.0f} rpm, "
           f"{', '.join(str(d) for d in ds['direction'].values)}; "
           f"{n_failed} failed point(s); {s['seconds']:.3g} s")
+    line = _classes_line(ds)
+    if line:
+        print(line)
     if s["jumps"]:
         for j in s["jumps"]:
             print(f"jump ({j['direction']}): p-p uy {j['pp_uy_before'] * 1e6:.3g} -> "
@@ -261,6 +266,27 @@ def _print_summary(ds, s, out, csv) -> None:
         else:
             print("up and down branches agree within 10 %")
     print(f"sweep store: {out}" + (f", table: {csv}" if csv else ""))
+
+
+def _classes_line(ds) -> str:
+    """How many points each test of analysis.classify decided, and the forcing lattice's
+    share of the power where it was tested (docs/periodic.md)."""
+    if "kind_rule" not in ds:
+        return ""
+    from collections import Counter
+
+    import numpy as np
+
+    kinds = Counter(zip(ds["kind"].values.ravel().astype(str),
+                        ds["kind_rule"].values.ravel().astype(str), strict=True))
+    parts = [f"{n} {k} ({r})" for (k, r), n in sorted(kinds.items()) if r]
+    if not parts:
+        return ""
+    lat = ds["lattice_fraction"].values.ravel()
+    lat = lat[np.isfinite(lat)]
+    more = (f"; on the forcing lattice: {lat.min():.2f}-{lat.max():.2f} of the power"
+            if lat.size else "")
+    return f"classes: {', '.join(parts)}{more} (analysis.classify)"
 
 
 def register(app: typer.Typer) -> None:
