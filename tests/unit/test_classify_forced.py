@@ -11,7 +11,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from rebdyn.analysis import classify_signal
-from rebdyn.analysis.forcing import common_period, distinct_frequencies, lattice
+from rebdyn.analysis.forcing import (
+    common_period,
+    distinct_frequencies,
+    lattice,
+    lattice_fraction,
+)
 from rebdyn.analysis.spectrum import amplitude_spectrum
 
 #: fs and two element-pass frequencies, mutually incommensurate (ratios sqrt 13, pi + 2)
@@ -110,3 +115,21 @@ def test_periodic_stays_period_n():
     assert c.kind == "period-1" and c.rule == "section"  # once per forcing period 2/fs
     c = classify_signal(section(1 / fs), x_of(t), t[1] - t[0], forcing=forcing)
     assert c.kind == "period-2" and c.lattice_fraction is None
+
+
+def test_coarse_broadband_is_not_explained_by_a_dense_lattice():
+    """Broadband power below 2 kHz as strong as the three forcing lines, on a 0.05 s
+    window (20 Hz bins): the lattice of order 5 covers the first 2 kHz, but its cover is
+    counted in the band that holds 99 % of the power, which limits it to order 1; the
+    lines alone are on it."""
+    rng = np.random.default_rng(7)
+    dt, n = 1e-5, 5000
+    t = np.arange(n) * dt
+    f = np.fft.rfftfreq(n, dt)
+    noise = np.fft.irfft(np.fft.rfft(rng.standard_normal(n)) * (f < 2000.0), n)
+    lines = sum(np.cos(2 * math.pi * fr * t) for fr in F3)
+    for x, on in ((lines + noise / noise.std(), False), (lines, True)):
+        fa, A = amplitude_spectrum(x, dt, window="hann")
+        frac, order = lattice_fraction(fa[1:], A[1:] ** 2, F3)
+        assert (frac >= 0.95) is on, (frac, order)
+    assert lattice(F3, 5, 2000.0).size > 100  # 20 Hz bins: order 5 would cover the band

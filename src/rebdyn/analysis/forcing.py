@@ -24,8 +24,14 @@ __all__ = ["distinct_frequencies", "common_period", "lattice", "lattice_fraction
 
 #: the largest order |m_1| + ... + |m_k| of a lattice line
 ORDER_MAX = 8
-#: the lattice's +-2-bin masks may cover at most this share of the bins (lower orders
-#: are taken until they do): a lattice dense enough to cover the spectrum proves nothing
+#: the lattice's +-2-bin masks may cover at most this share of the bins of its span,
+#: 0 to ``ORDER_MAX`` times the highest forcing frequency (lower orders are taken until
+#: they do): a lattice dense enough to cover the band where the power is proves nothing.
+#: Counted over the whole spectrum instead (up to the Nyquist frequency, which a short
+#: time step makes as wide as one likes), the lattice of two-bearing-rotor's fs, fb(A),
+#: fb(B) at order 5 on a 0.05 s window (20 Hz bins) covered the first 2 kHz and
+#: "explained" 0.98-1.00 of a broadband (chaotic) response's power (docs/supports.md,
+#: "Speed sweeps")
 MAX_COVER = 0.2
 
 
@@ -73,19 +79,23 @@ def lattice(freqs, order: int, fmax: float) -> np.ndarray:
 def lattice_fraction(freq, power, freqs, order_max: int = ORDER_MAX):
     """``(fraction, order)``: the share of ``power`` (over the uniform grid ``freq``, Hz,
     without the 0 Hz bin) within ``+-2`` bins of the lattice of ``freqs`` at the highest
-    ``order <= order_max`` whose masks cover at most ``MAX_COVER`` of the bins;
-    ``(None, 0)`` when even order 1 covers more (a spectrum too coarse to tell)."""
+    ``order <= order_max`` whose masks cover at most ``MAX_COVER`` of the bins up to
+    ``order_max`` times the highest of ``freqs`` (module doc); ``(None, 0)`` when even
+    order 1 covers more (a spectrum too coarse to tell)."""
     freq = np.asarray(freq, dtype=float)
     power = np.asarray(power, dtype=float)
     df = float(freq[1] - freq[0])
     best = (None, 0)
     total = float(power.sum())
+    if not total > 0:
+        return 1.0, 0
+    span = min(power.size, int(order_max * max(distinct_frequencies(freqs)) / df) + 1)
     for order in range(1, order_max + 1):
         idx = np.rint((lattice(freqs, order, freq[-1] + df) - freq[0]) / df).astype(int)
         mask = np.zeros(power.size, dtype=bool)
         for i in idx:
             mask[max(i - 2, 0):max(min(i + 3, power.size), 0)] = True
-        if mask.mean() > MAX_COVER:
+        if mask[:span].mean() > MAX_COVER:
             break
-        best = (float(power[mask].sum() / total) if total > 0 else 1.0, order)
+        best = (float(power[mask].sum() / total), order)
     return best
