@@ -186,10 +186,6 @@ def response_summary(ds, omega: float, fs: float, fb: float, unbalanced: bool,
         "mean_uy": float(y.mean()),
         "mean_ux": float(x.mean()),
         "rms_uy": float(np.sqrt(np.mean((y - y.mean()) ** 2))),
-        # how much the p-p of uy differs between the window's halves (0 for a periodic
-        # response over whole periods): the jump test's scatter (analysis.find_jumps)
-        "pp_uy_spread": float(abs(np.ptp(y[: y.size // 2]) - np.ptp(y[y.size // 2:])))
-        if y.size >= 4 else float("nan"),
         # once-per-revolution Poincaré values of uy, for bifurcation diagrams
         "poincare_uy": _per_rev(ds, fs),
         "error": "",

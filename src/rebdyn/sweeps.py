@@ -342,7 +342,7 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
         if not np.array_equal(b.sorted_values, omegas):
             raise ValueError("branches_to_dataset needs branches over the same speeds")
     nd, ns = len(branches), omegas.size
-    keys = ("pp_uy", "pp_ux", "mean_uy", "rms_uy", "pp_uy_spread")
+    keys = ("pp_uy", "pp_ux", "mean_uy", "rms_uy")
     data = {k: np.full((nd, ns), np.nan) for k in keys}
     kinds = np.empty((nd, ns), dtype=object)
     rules = np.empty((nd, ns), dtype=object)
@@ -389,8 +389,6 @@ def branches_to_dataset(branches, system=None) -> xr.Dataset:
             "pp_ux": var(data["pp_ux"], "m", "peak-to-peak ux over the saved window"),
             "mean_uy": var(data["mean_uy"], "m", "mean uy over the saved window"),
             "rms_uy": var(data["rms_uy"], "m", "RMS of uy about its mean"),
-            "pp_uy_spread": var(data["pp_uy_spread"], "m",
-                                "|p-p uy of the window's first half - of its second half|"),
             "fs": var(fs, "Hz", "shaft rotation frequency", ("speed",)),
             "fb": var(fb, "Hz", "roller-pass frequency (Z fc)", ("speed",)),
             "failed": var(failed.astype("i1"), "",
@@ -466,20 +464,16 @@ def is_sweep(ds: xr.Dataset) -> bool:
 
 def sweep_jumps(ds: xr.Dataset, var: str = "pp_uy"):
     """Jumps of ``var`` along each branch (:func:`rebdyn.analysis.find_jumps`,
-    failed points left out), with speeds in rpm; for ``pp_uy`` a step must also
-    exceed twice the points' own scatter ``pp_uy_spread`` where the store has it."""
+    failed points left out), with speeds in rpm."""
     from .analysis.sweep import find_jumps
 
     out = []
     rpm = ds["speed_rpm"].values
     for d in ds["direction"].values:
         y = ds[var].sel(direction=d).values
-        spread = (ds[f"{var}_spread"].sel(direction=d).values if f"{var}_spread" in ds
-                  else None)
         ok = np.isfinite(y)
         if ok.sum() >= 3:
-            out.extend(find_jumps(rpm[ok], y[ok], str(d),
-                                  spread=None if spread is None else spread[ok]))
+            out.extend(find_jumps(rpm[ok], y[ok], str(d)))
     return out
 
 

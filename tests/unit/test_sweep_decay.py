@@ -1,13 +1,10 @@
 """The free-decay check of a [[supports]] sweep (rebdyn.sweep_decay) against the closed
-form of proportional damping, and the jump test's scatter condition
-(rebdyn.analysis.find_jumps with ``spread``)."""
+form of proportional damping."""
 
 import math
 
 import numpy as np
 import pytest
-
-from rebdyn.analysis import find_jumps
 
 #: two-bearing-rotor's shaft and disk on two linear isotropic supports, c = 1.7e-4 k each
 #: (damping proportional to stiffness), without gravity
@@ -60,37 +57,3 @@ def test_free_decay_of_proportional_damping(tmp_path):
     assert transient_warning(d, 1.01 * d["time"]) == ""
     line = transient_warning(d, 0.5 * d["time"])
     assert "\n" not in line and f"{0.5 * d['time']:.3g} s is shorter" in line
-
-
-def _qp_sweep(step=0.0, n=21):
-    """p-p of 0.2 s windows of a three-tone response at n 'speeds' (fresh phases at each,
-    as a point of a sweep starts elsewhere on its torus), and the scatter of each point
-    (its halves' p-p); ``step`` added to the second half of the branch."""
-    rng = np.random.default_rng(3)
-    t = np.arange(4000) * 5e-5
-    pp, spread = [], []
-    for k in range(n):
-        f = 100.0 + 2.0 * k
-        y = sum(a * np.cos(2 * math.pi * r * f * t + rng.uniform(0, 2 * math.pi))
-                for a, r in ((1.0, 1.0), (0.5, math.sqrt(13)), (0.4, math.pi + 2)))
-        y = y * (1 + step * (k >= n // 2))
-        pp.append(np.ptp(y))
-        spread.append(abs(np.ptp(y[:2000]) - np.ptp(y[2000:])))
-    return np.arange(n, dtype=float), np.array(pp), np.array(spread)
-
-
-def test_jumps_need_more_than_the_points_scatter():
-    v, pp, spread = _qp_sweep()
-    assert spread.max() > 0.02 * pp.mean()  # the p-p of a window scatters
-    assert find_jumps(v, pp, "up", spread=spread) == []
-    v, pp, spread = _qp_sweep(step=0.5)  # a real 50 % step stands out of the scatter
-    got = find_jumps(v, pp, "up", spread=spread)
-    assert len(got) == 1 and got[0].value_before == 9.0 and got[0].size > 0
-
-
-def test_jump_without_scatter_is_kept():
-    """A periodic branch (spread 0) keeps the plain rule."""
-    v = np.arange(10.0)
-    y = np.where(v < 5, 1.0, 2.0) + 0.01 * v
-    assert len(find_jumps(v, y, "up", spread=np.zeros(10))) == 1
-    assert len(find_jumps(v, y, "up", spread=np.full(10, np.nan))) == 1

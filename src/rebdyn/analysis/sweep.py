@@ -101,36 +101,27 @@ class Jump:
         return self.y_after - self.y_before
 
 
-def find_jumps(values, y, direction: str = "up", factor: float = 8.0, rel_min: float = 0.1,
-               spread=None, spread_factor: float = 2.0):
+def find_jumps(values, y, direction: str = "up", factor: float = 8.0, rel_min: float = 0.1):
     """Jumps along one branch, in the order it was run.
 
     A step between neighbours is a jump when it is larger than ``factor`` times
     the median step of the branch and larger than ``rel_min`` times the range
     of y (stated rule; a resonance sampled coarsely is not a jump by itself
-    unless it stands out this much). With ``spread`` (per point, the scatter of
-    ``y`` within the point itself, e.g. how much the p-p of the two halves of its
-    window differ: a response without a period has no one p-p) the step must also
-    be larger than ``spread_factor`` times the larger spread of the two points
-    (NaN: not known, no condition).
+    unless it stands out this much).
     """
     v = np.asarray(values, dtype=float)
     y = np.asarray(y, dtype=float)
-    sp = np.zeros_like(y) if spread is None else np.nan_to_num(
-        np.asarray(spread, dtype=float), nan=0.0)
     order = np.argsort(v)
     if direction == "down":
         order = order[::-1]
-    v, y, sp = v[order], y[order], sp[order]
+    v, y = v[order], y[order]
     d = np.diff(y)
     if d.size == 0:
         return []
     med = float(np.median(np.abs(d)))
     span = float(np.ptp(y))
     out = []
-    noise = spread_factor * np.maximum(sp[:-1], sp[1:])
-    for k in np.flatnonzero((np.abs(d) > factor * max(med, 1e-300)) & (np.abs(d) > rel_min * span)
-                            & (np.abs(d) > noise)):
+    for k in np.flatnonzero((np.abs(d) > factor * max(med, 1e-300)) & (np.abs(d) > rel_min * span)):
         out.append(Jump(direction, float(v[k]), float(v[k + 1]), float(y[k]), float(y[k + 1])))
     return out
 
