@@ -230,10 +230,11 @@ def test_sweep_table_in_supports_and_flexible_schemas():
 
     sc, _ = read_supports_case("two-bearing-rotor", ["sweep.duration='0.2 s'"])
     assert sc.sweep.si("duration") == 0.2
-    assert sc.sweep.transient == SweepSection().transient
+    assert sc.sweep.transient == "0.3 s"  # the built-in case's own [sweep] table
+    assert SweepSection().transient == "0.03 s"
     fc, _ = read_flexible_case("flexible-rotor", ["sweep.speeds='3000:9000:4'"])
     assert fc.sweep.speeds == "3000:9000:4" and fc.sweep.direction == "both"
     with pytest.raises(InputError, match="unknown key 'sweep.bogus'"):
         read_supports_case("two-bearing-rotor", ["sweep.bogus=1"])
-    with pytest.raises(InputError, match="sweep.transient = '0.03 s' is invalid"):
+    with pytest.raises(InputError, match="sweep.transient = '0.6 s' is invalid"):
         read_flexible_case("flexible-rotor", ["sweep.duration='0.01 s'"])

@@ -53,7 +53,9 @@ def test_free_decay_of_proportional_damping(tmp_path):
     d = free_decay(point, omegas)
     assert d["error"] == ""
     assert d["time"] == pytest.approx(math.log(1e3) / sigma, rel=1e-4)
-    assert d["frequency"] == pytest.approx(math.sqrt(w2.min()) / (2 * math.pi), rel=1e-4)
+    # the damped frequency sqrt(w^2 - sigma^2)
+    assert d["frequency"] == pytest.approx(math.sqrt(w2.min() - sigma ** 2) / (2 * math.pi),
+                                           rel=1e-4)
     assert transient_warning(d, 1.01 * d["time"]) == ""
     line = transient_warning(d, 0.5 * d["time"])
     assert "\n" not in line and f"{0.5 * d['time']:.3g} s is shorter" in line
