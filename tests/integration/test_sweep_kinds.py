@@ -228,8 +228,8 @@ def test_sweep_table_in_supports_and_flexible_schemas():
     from rebdyn.errors import InputError
     from rebdyn.flexible.case import read_flexible_case
 
-    sc, _ = read_supports_case("two-bearing-rotor", ["sweep.duration='0.2 s'"])
-    assert sc.sweep.si("duration") == 0.2
+    sc, _ = read_supports_case("two-bearing-rotor", ["sweep.duration='0.6 s'"])
+    assert sc.sweep.si("duration") == 0.6
     assert sc.sweep.transient == "0.3 s"  # the built-in case's own [sweep] table
     assert SweepSection().transient == "0.03 s"
     fc, _ = read_flexible_case("flexible-rotor", ["sweep.speeds='3000:9000:4'"])
