@@ -87,8 +87,13 @@ def _rotor_j(t, x, p, J):
 
 def varying_compliance(system) -> bool:
     """Whether the system's bearing force depends on the cage angle (a forcing at
-    ``fb``)."""
-    return _phi_dependent(system)
+    ``fb``): the restoring model and an affine table with rows that differ (as
+    :func:`forcing_period`), and the force models the periodic tools refuse, the
+    Wang-Zhu step reading and the time-varying stiffness, which vary with it by
+    construction."""
+    if system.force_id in (FM_RESTORING, FM_AFFINE):
+        return _phi_dependent(system)
+    return True
 
 
 def _phi_dependent(system) -> bool:
