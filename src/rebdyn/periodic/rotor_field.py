@@ -38,7 +38,7 @@ from ..system import dof_count, pack
 from .field import Field
 
 __all__ = ["rotor_field", "rotor_parts", "rotor_vector_field", "forcing_kind", "forcing_period",
-           "MAX_DENOMINATOR", "RATIO_TOL"]
+           "varying_compliance", "MAX_DENOMINATOR", "RATIO_TOL"]
 
 MAX_DENOMINATOR = 50
 RATIO_TOL = 1e-9
@@ -86,6 +86,17 @@ def _rotor_j(t, x, p, J):
         g = sf[eq.SF_IP] * ws
         J[8, 9] -= g / sf[eq.SF_M + 3]
         J[9, 8] += g / sf[eq.SF_M + 4]
+
+
+def varying_compliance(system) -> bool:
+    """Whether the system's bearing force depends on the cage angle (a forcing at
+    ``fb``): the restoring model and an affine table with rows that differ (as
+    :func:`forcing_period`), and the force models the periodic tools refuse, the
+    Wang-Zhu step reading and the time-varying stiffness, which vary with it by
+    construction."""
+    if system.force_id in (FM_RESTORING, FM_AFFINE):
+        return _phi_dependent(system)
+    return True
 
 
 def _phi_dependent(system) -> bool:
