@@ -299,22 +299,29 @@ def _numbers(obj):
             yield from _numbers(v)
 
 
-@pytest.mark.parametrize("name, k, label", [
+@pytest.mark.parametrize("name, label, old, new", [
     # found by `make test-thorough` (400 mutants a kind): a load no bearing displacement
     # balances was "computation failed" (exit 1) from `case check`; a segment of 1e24 m
-    # made the flexible reduction's solve raise a traceback (numpy's LinAlgError)
-    ("balanced-rotor", 339, "loads.fy = 1000000000000000000000000000000 (huge)"),
-    ("flexible-rotor", 87, "rotor.segments.2.1 = '1e30 um' (huge)"),
+    # made the flexible reduction's solve raise a traceback (numpy's LinAlgError). Written
+    # out here: a mutant's index moves whenever the built-in case's text changes
+    ("balanced-rotor", "loads.fy = 1e30 (huge)", None, "1e30"),
+    ("flexible-rotor", "rotor.segments.2.1 = '1e30 um' (huge)",
+     '["250 mm", "40 mm"], ["50 mm"', '["250 mm", "1e30 um"], ["50 mm"'),
 ])
-def test_the_thorough_runs_findings_are_refused_in_one_line(name, k, label, tmp_path):
-    rng = random.Random(f"{SEED}-{name}")
-    got = None
-    for i, m in enumerate(mutants(name, rng, k + 1)):
-        if i == k:
-            got = m
-    assert got is not None and got[0] == label, got and got[0]
+def test_the_thorough_runs_findings_are_refused_in_one_line(name, label, old, new, tmp_path):
+    from rebdyn.cases.builtins import all_builtin_text
+
+    text = all_builtin_text(name)
+    if old is None:  # the load: a [loads] fy of 1e30 N
+        import re
+
+        text, n = re.subn(r"(?m)^fy = .*$", f"fy = {new}", text, count=1)
+    else:
+        n = text.count(old)
+        text = text.replace(old, new, 1)
+    assert n == 1, f"{name}: the text to mutate is not there once ({label})"
     f = tmp_path / "m.toml"
-    f.write_text(got[2], encoding="utf-8", errors="surrogatepass")
+    f.write_text(text, encoding="utf-8")
     rc, out, err, warned = _cli(["case", "check", str(f)])
-    _one_line(f"{name} mutant {k}: {label}", rc, err, warned)
+    _one_line(f"{name}: {label}", rc, err, warned)
     assert "invalid" in err

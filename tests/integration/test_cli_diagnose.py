@@ -233,7 +233,10 @@ def test_bearing_frequencies_table_and_errors(cli):
     assert_one_line_error(cli("bearing", "6205", "--frequencies"), "needs --speed")
     assert_one_line_error(cli("bearing", "6205", "--frequencies", "--speed", "0"), "> 0")
     assert_one_line_error(cli("bearing", "6205", "--frequencies", "--speed", "1797",
-                                 "--fy", "1 kN"), "--fy")
+                                 "--plot", "f.png"), "--plot")
+    # with a load: at the loaded contact angle (tests/unit/test_loaded_angle.py)
+    res = cli("bearing", "6205", "--frequencies", "--speed", "1797", "--fy", "1 kN")
+    assert res.returncode == 0 and "contact angle 0 deg: loaded" in res.stdout
     assert json.loads(cli("bearing", "6205", "--fy", "1 kN", "--json").stdout)["load"]
     # an angle the load solution would silently ignore
     assert_one_line_error(cli("bearing", "6205", "--fy", "1 kN", "--contact-angle", "0"),
