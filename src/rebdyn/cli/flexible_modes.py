@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 __all__ = ["flexible_modes_data", "flexible_modes", "to_json", "mode_line", "static_line",
-           "critical_line"]
+           "critical_line", "print_criticals"]
 
 DEFAULT_SPEEDS = "0:20000:41"
 #: modes ``rebdyn modes --stability`` follows on a flexible rotor: the lowest eight (the
@@ -37,6 +37,24 @@ def critical_line(x: dict) -> str:
     tail = f" ({100 * share:.0f} %)" if share is not None and math.isfinite(share) else ""
     return (f"  {x['speed'] * 30 / math.pi:10.0f} rpm  {x['line']:>14s}  "
             f"{x['frequency']:9.2f} Hz  {x['whirl']} {x['kind']}{tail}")
+
+
+def print_criticals(c, combos, figures=()) -> None:
+    """The tail of ``rebdyn modes``'s text, every case kind: the critical speeds, the
+    ``--combinations`` crossings and the figures written."""
+    from ..analysis.combinations import crossing_text
+
+    if c.critical_speeds:
+        print("critical speeds:")
+        for x in c.critical_speeds:
+            print(critical_line(x))
+    else:
+        print("no critical speed in the speed range")
+    for line in crossing_text(combos):
+        print(line)
+    for f in figures:
+        if f:
+            print(f"figure: {f}")
 
 
 def static_line(s: dict) -> str:
@@ -90,7 +108,7 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
     ``combinations``: the ``--combinations`` lines (docs/supports.md).
     ``stability``: the log decrement of the lowest ``STABILITY_MODES`` modes over the speeds
     instead (``--plot``: its figure)."""
-    from ..analysis.combinations import combinations_of, crossing_text
+    from ..analysis.combinations import combinations_of
     from ..bearings.averaging import LINEARISATION
     from ..cases.builtins import case_name
     from .common import print_json
@@ -148,14 +166,4 @@ def flexible_modes(case, speeds=None, sets=None, plot=None, shapes=None, json_ou
     print(f"modes at {c.speeds[0] * 30 / math.pi:.0f} rpm:")
     for m in c.modes[0][:max(count, 1)]:
         print(mode_line(m.to_dict()))
-    if c.critical_speeds:
-        print("critical speeds:")
-        for x in c.critical_speeds:
-            print(critical_line(x))
-    else:
-        print("no critical speed in the speed range")
-    for line in crossing_text(combos):
-        print(line)
-    for f in (plot, shapes):
-        if f:
-            print(f"figure: {f}")
+    print_criticals(c, combos, (plot, shapes))

@@ -142,7 +142,7 @@ def modes_cmd(
     if stability:
         _stability(case, speeds, sets, dofs, cycle_points, plot, json_out)
         return
-    from ..analysis.combinations import combinations_of, crossing_text
+    from ..analysis.combinations import combinations_of
 
     system, c, eq, points = modes_data(case, speeds, sets, dofs, cycle_points)
     combos = combinations_of(c, combinations)
@@ -165,7 +165,7 @@ def modes_cmd(
         return
     from ..bearings.averaging import LINEARISATION
     from ..numfmt import plural
-    from .flexible_modes import critical_line, mode_line
+    from .flexible_modes import mode_line, print_criticals
 
     print(LINEARISATION.format(points=points))
     print(f"static equilibrium ({system.dofs} DOFs, {plural(len(system.supports), 'support')}), "
@@ -181,17 +181,7 @@ def modes_cmd(
     if missing > 0:
         print(f"  ({missing} of {len(system.dof_names())} DOFs give no mode: no stiffness there "
               "(a rolling support inside its clearance) or overdamped)")
-    if c.critical_speeds:
-        print("critical speeds:")
-        for x in c.critical_speeds:
-            print(critical_line(x))
-    else:
-        print("no critical speed in the speed range")
-    for line in crossing_text(combos):
-        print(line)
-    for f in (plot, shapes):
-        if f:
-            print(f"figure: {f}")
+    print_criticals(c, combos, (plot, shapes))
 
 
 def _stability(case, speeds, sets, dofs, cycle_points, plot, json_out) -> None:
